@@ -1,0 +1,271 @@
+#define _GNU_SOURCE
+#include "pack.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_rng.h>
+
+#define PN_PACK_LINE_MAX 4096
+
+static int next_token(char **s, double *value)
+{
+  char *end;
+  while (**s == ' ' || **s == '\t' || **s == '\r') (*s)++;
+  if (**s == '\0' || **s == '\n') return 0;
+  errno = 0;
+  *value = strtod(*s, &end);
+  if (end == *s || errno == ERANGE) return -1;
+  if (*end != '\0' && *end != ' ' && *end != '\t' && *end != '\r' && *end != '\n') return -1;
+  *s = end;
+  return 1;
+}
+
+/* Reads up to max numbers; returns how many, or -1 on a malformed token. */
+static int parse_numbers(char *s, double *v, int max, int *extra)
+{
+  int    n = 0, rc;
+  double dummy;
+  *extra = 0;
+  while ((rc = next_token(&s, n < max ? &v[n] : &dummy)) == 1) {
+    if (n < max) n++;
+    else *extra = 1;
+  }
+  return rc < 0 ? -1 : n;
+}
+
+PetscErrorCode PnPackRead(const char *path, PnPack *pack)
+{
+  FILE    *f;
+  char    *line = NULL;
+  size_t   linecap = 0;
+  ssize_t  len;
+  PetscInt cap = 1024, lineno = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(pack, sizeof(*pack)));
+  f = fopen(path, "r");
+  PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "%s: cannot open pack file: %s", path, strerror(errno));
+  PetscCall(PetscMalloc1(cap, &pack->disk));
+  while ((len = getline(&line, &linecap, f)) >= 0) {
+    char  *s = line;
+    double v[4];
+    int    n, extra;
+    lineno++;
+    if (len > PN_PACK_LINE_MAX || memchr(line, '\0', (size_t)len)) {
+      fclose(f);
+      free(line);
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s:%" PetscInt_FMT ": not a text line (binary data or over %d characters)", path,
+              lineno, PN_PACK_LINE_MAX);
+    }
+    while (*s == ' ' || *s == '\t' || *s == '\r') s++;
+    if (*s == '\0' || *s == '\n' || *s == '#') continue;
+    if (!strncmp(s, "box", 3) && (s[3] == ' ' || s[3] == '\t')) {
+      n = parse_numbers(s + 3, v, 4, &extra);
+      if (n != 4 || extra || !isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]) || !isfinite(v[3]) || !(v[1] > v[0]) || !(v[3] > v[2])) {
+        fclose(f);
+        SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+                "%s:%" PetscInt_FMT ": expected 'box xmin xmax ymin ymax' with finite numbers, xmin < xmax and ymin < ymax", path, lineno);
+      }
+      if (pack->has_box) {
+        fclose(f);
+        SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s:%" PetscInt_FMT ": second 'box' line", path, lineno);
+      }
+      pack->has_box = PETSC_TRUE;
+      PetscCall(PetscArraycpy(pack->box, v, 4));
+      continue;
+    }
+    n = parse_numbers(s, v, 3, &extra);
+    if (n != 3 || extra) {
+      fclose(f);
+      free(line);
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s:%" PetscInt_FMT ": expected three numbers 'x y r' (or a 'box' line or a '#' comment)",
+              path, lineno);
+    }
+    if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2])) {
+      fclose(f);
+      free(line);
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s:%" PetscInt_FMT ": non-finite value (NaN or Inf)", path, lineno);
+    }
+    if (!(v[2] > 0)) {
+      fclose(f);
+      free(line);
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s:%" PetscInt_FMT ": radius %g is not positive", path, lineno, v[2]);
+    }
+    if (pack->n == cap) {
+      cap *= 2;
+      PetscCall(PetscRealloc(cap * sizeof(PnDisk), &pack->disk));
+    }
+    pack->disk[pack->n].x = v[0];
+    pack->disk[pack->n].y = v[1];
+    pack->disk[pack->n].r = v[2];
+    pack->n++;
+  }
+  if (ferror(f)) {
+    fclose(f);
+    free(line);
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_READ, "%s: read error", path);
+  }
+  fclose(f);
+  free(line);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnPackWrite(const char *path, const PnPack *pack, const char *comment)
+{
+  FILE *f;
+
+  PetscFunctionBeginUser;
+  f = fopen(path, "w");
+  PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "%s: cannot write pack file: %s", path, strerror(errno));
+  fprintf(f, "# disk pack: x y r (m), %" PetscInt_FMT " disks\n", pack->n);
+  if (comment) fprintf(f, "# %s\n", comment);
+  if (pack->has_box) fprintf(f, "box %.17g %.17g %.17g %.17g\n", pack->box[0], pack->box[1], pack->box[2], pack->box[3]);
+  for (PetscInt i = 0; i < pack->n; i++) fprintf(f, "%.17g %.17g %.17g\n", pack->disk[i].x, pack->disk[i].y, pack->disk[i].r);
+  PetscCheck(fclose(f) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "%s: write failed: %s", path, strerror(errno));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnPackFree(PnPack *pack)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscFree(pack->disk));
+  pack->n = 0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnPackGetBox(const PnPack *pack, double box[4])
+{
+  PetscFunctionBeginUser;
+  if (pack->has_box) {
+    PetscCall(PetscArraycpy(box, pack->box, 4));
+    PetscFunctionReturn(0);
+  }
+  PetscCheck(pack->n > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "an empty pack has no bounding box; give a 'box' line");
+  box[0] = box[2] = INFINITY;
+  box[1] = box[3] = -INFINITY;
+  for (PetscInt i = 0; i < pack->n; i++) {
+    const PnDisk *d = &pack->disk[i];
+    box[0]          = PetscMin(box[0], d->x - d->r);
+    box[1]          = PetscMax(box[1], d->x + d->r);
+    box[2]          = PetscMin(box[2], d->y - d->r);
+    box[3]          = PetscMax(box[3], d->y + d->r);
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode lattice(double radius, double gap, PetscInt rows, PetscInt cols, PetscBool triangular, PnPack *pack)
+{
+  const double s  = 2 * radius + gap; /* centre spacing along a row */
+  const double dy = triangular ? s * sqrt(3.0) / 2 : s;
+
+  PetscFunctionBeginUser;
+  PetscCheck(radius > 0 && isfinite(radius), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "lattice radius must be positive, got %g", radius);
+  PetscCheck(gap > -2 * radius && isfinite(gap), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "lattice gap %g must exceed -2 r", gap);
+  PetscCheck(rows > 0 && cols > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "lattice needs rows, cols > 0");
+  PetscCall(PetscMemzero(pack, sizeof(*pack)));
+  pack->n = rows * cols;
+  PetscCall(PetscMalloc1(pack->n, &pack->disk));
+  for (PetscInt j = 0; j < rows; j++)
+    for (PetscInt i = 0; i < cols; i++) {
+      PnDisk *d = &pack->disk[j * cols + i];
+      d->x      = radius + i * s + ((triangular && (j % 2)) ? s / 2 : 0);
+      d->y      = radius + j * dy;
+      d->r      = radius;
+    }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnPackTriangular(double radius, double gap, PetscInt rows, PetscInt cols, PnPack *pack)
+{
+  return lattice(radius, gap, rows, cols, PETSC_TRUE, pack);
+}
+
+PetscErrorCode PnPackSquare(double radius, double gap, PetscInt rows, PetscInt cols, PnPack *pack)
+{
+  return lattice(radius, gap, rows, cols, PETSC_FALSE, pack);
+}
+
+/* Overlap relaxation on a cell list: each sweep moves both disks of every
+ * overlapping pair apart by half their overlap (walls push back the same
+ * way), which is a projected descent on the total squared overlap. Below
+ * jamming (phi < ~0.84 in 2D) it converges in a few hundred sweeps. */
+PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, unsigned long seed, double overlap_tol, PnPack *pack)
+{
+  gsl_rng  *rng;
+  double    area = 0, L, cell, *dx;
+  PetscInt  nc, *head, *next, sweep;
+  const int max_sweeps = 20000;
+
+  PetscFunctionBeginUser;
+  PetscCheck(n > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "random pack needs n > 0");
+  PetscCheck(rmin > 0 && rmax >= rmin, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "random pack needs 0 < rmin <= rmax");
+  PetscCheck(phi > 0 && phi < 0.84, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "packing fraction %g must be in (0, 0.84)", phi);
+  PetscCall(PetscMemzero(pack, sizeof(*pack)));
+  pack->n = n;
+  PetscCall(PetscMalloc1(n, &pack->disk));
+  rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, seed);
+  for (PetscInt i = 0; i < n; i++) {
+    pack->disk[i].r = rmin + (rmax - rmin) * gsl_rng_uniform(rng);
+    area += M_PI * pack->disk[i].r * pack->disk[i].r;
+  }
+  L = sqrt(area / phi);
+  for (PetscInt i = 0; i < n; i++) {
+    const double r  = pack->disk[i].r;
+    pack->disk[i].x = r + (L - 2 * r) * gsl_rng_uniform(rng);
+    pack->disk[i].y = r + (L - 2 * r) * gsl_rng_uniform(rng);
+  }
+  gsl_rng_free(rng);
+  pack->has_box = PETSC_TRUE;
+  pack->box[0] = pack->box[2] = 0;
+  pack->box[1] = pack->box[3] = L;
+
+  nc   = PetscMax(1, (PetscInt)(L / (2 * rmax)));
+  cell = L / nc;
+  PetscCall(PetscMalloc3(nc * nc, &head, n, &next, 2 * n, &dx));
+  for (sweep = 0; sweep < max_sweeps; sweep++) {
+    double worst = 0;
+    for (PetscInt c = 0; c < nc * nc; c++) head[c] = -1;
+    for (PetscInt i = 0; i < n; i++) {
+      PetscInt cx = PetscMin(nc - 1, (PetscInt)(pack->disk[i].x / cell)), cy = PetscMin(nc - 1, (PetscInt)(pack->disk[i].y / cell));
+      next[i]           = head[cy * nc + cx];
+      head[cy * nc + cx] = i;
+    }
+    PetscCall(PetscArrayzero(dx, 2 * n));
+    for (PetscInt cy = 0; cy < nc; cy++)
+      for (PetscInt cx = 0; cx < nc; cx++)
+        for (PetscInt i = head[cy * nc + cx]; i >= 0; i = next[i])
+          for (PetscInt ny = PetscMax(0, cy - 1); ny <= PetscMin(nc - 1, cy + 1); ny++)
+            for (PetscInt nx = PetscMax(0, cx - 1); nx <= PetscMin(nc - 1, cx + 1); nx++)
+              for (PetscInt j = head[ny * nc + nx]; j >= 0; j = next[j]) {
+                const PnDisk *a = &pack->disk[i], *b = &pack->disk[j];
+                double        ex, ey, d, overlap;
+                if (j <= i) continue;
+                ex      = b->x - a->x;
+                ey      = b->y - a->y;
+                d       = sqrt(ex * ex + ey * ey);
+                overlap = a->r + b->r - d;
+                if (overlap <= 0) continue;
+                worst = PetscMax(worst, overlap);
+                if (d == 0) { ex = 1; ey = 0; d = 1; } /* coincident centres: any direction separates them */
+                dx[2 * i] -= 0.5 * overlap * ex / d;
+                dx[2 * i + 1] -= 0.5 * overlap * ey / d;
+                dx[2 * j] += 0.5 * overlap * ex / d;
+                dx[2 * j + 1] += 0.5 * overlap * ey / d;
+              }
+    if (worst <= overlap_tol * rmin) break;
+    for (PetscInt i = 0; i < n; i++) {
+      PnDisk *a = &pack->disk[i];
+      a->x      = PetscMin(L - a->r, PetscMax(a->r, a->x + dx[2 * i]));
+      a->y      = PetscMin(L - a->r, PetscMax(a->r, a->y + dx[2 * i + 1]));
+    }
+  }
+  PetscCall(PetscFree3(head, next, dx));
+  PetscCheck(sweep < max_sweeps, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+             "random pack: overlaps did not relax below %g rmin in %d sweeps (phi %g too close to jamming?)", overlap_tol, max_sweeps, phi);
+  PetscFunctionReturn(0);
+}

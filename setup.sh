@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs the Debian packages this project uses (only those missing),
+# configures and builds into build/, then runs what was asked:
+#   ./setup.sh          install and build
+#   ./setup.sh run      ... and run the main job on the built-in default case
+#   ./setup.sh test     ... and run the default ctest suite
+set -euo pipefail
+cd "$(dirname "$0")"
+
+packages=(
+  build-essential cmake pkg-config
+  petsc-dev libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
+  libgsl-dev libqhull-dev libcmocka-dev libpng-dev
+  python3-numpy python3-matplotlib python3-h5py
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update
+  $sudo apt-get install -y "${missing[@]}"
+fi
+
+# OpenMPI refuses to start as root without these; CI runs as root.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build build -j "$(nproc)"
+
+case "${1:-}" in
+  "") ;;
+  run)  shift; exec build/porenet/porenet demo "$@" ;;
+  test) shift; cd build && exec ctest --output-on-failure -j "$(nproc)" "$@" ;;
+  *) echo "setup: unknown command '$1' (expected: run, test)" >&2; exit 2 ;;
+esac
