@@ -1,3 +1,4 @@
+
 #define _GNU_SOURCE
 #include "pack.h"
 
@@ -189,14 +190,52 @@ PetscErrorCode PnPackSquare(double radius, double gap, PetscInt rows, PetscInt c
   return lattice(radius, gap, rows, cols, PETSC_FALSE, pack);
 }
 
-/* Overlap relaxation on a cell list: each sweep moves both disks of every
- * overlapping pair apart by half their overlap (walls push back the same
- * way), which is a projected descent on the total squared overlap. Below
- * jamming (phi < ~0.84 in 2D) it converges in a few hundred sweeps. */
-PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, unsigned long seed, double overlap_tol, PnPack *pack)
+/* One Gauss-Seidel sweep over overlapping pairs: both disks of a pair move
+ * apart by half their overlap at once (a projected descent on the total
+ * squared overlap), walls clamp. Returns the worst overlap seen. */
+static double relax_sweep(PnPack *pack, double L, PetscInt nc, PetscInt *head, PetscInt *next, PetscInt sweep)
+{
+  const double cell  = L / nc;
+  double       worst = 0;
+  for (PetscInt c = 0; c < nc * nc; c++) head[c] = -1;
+  for (PetscInt i = 0; i < pack->n; i++) {
+    PetscInt cx = PetscMin(nc - 1, (PetscInt)(pack->disk[i].x / cell)), cy = PetscMin(nc - 1, (PetscInt)(pack->disk[i].y / cell));
+    next[i]            = head[cy * nc + cx];
+    head[cy * nc + cx] = i;
+  }
+  /* A Gauss-Seidel sweep in one fixed order pushes disks along it and leaves
+   * an anisotropic pack (k_y / k_x = 2.7 at phi = 0.8, 1e5 disks); cycling
+   * through row- and column-major, forward and backward, does not. */
+  for (PetscInt k = 0; k < nc * nc; k++) {
+    const PetscInt kk = (sweep & 2) ? nc * nc - 1 - k : k;
+    const PetscInt cy = (sweep & 1) ? kk % nc : kk / nc, cx = (sweep & 1) ? kk / nc : kk % nc;
+      for (PetscInt i = head[cy * nc + cx]; i >= 0; i = next[i])
+        for (PetscInt ny = PetscMax(0, cy - 1); ny <= PetscMin(nc - 1, cy + 1); ny++)
+          for (PetscInt nx = PetscMax(0, cx - 1); nx <= PetscMin(nc - 1, cx + 1); nx++)
+            for (PetscInt j = head[ny * nc + nx]; j >= 0; j = next[j]) {
+              PnDisk *a = &pack->disk[i], *b = &pack->disk[j];
+              double  ra = a->r, rb = b->r, ex, ey, d, overlap;
+              if (j <= i) continue;
+              ex      = b->x - a->x;
+              ey      = b->y - a->y;
+              d       = sqrt(ex * ex + ey * ey);
+              overlap = ra + rb - d;
+              if (overlap <= 0) continue;
+              worst = PetscMax(worst, overlap);
+              if (d == 0) { ex = 1; ey = 0; d = 1; } /* coincident centres: any direction separates them */
+              a->x = PetscMin(L - ra, PetscMax(ra, a->x - 0.5 * overlap * ex / d));
+              a->y = PetscMin(L - ra, PetscMax(ra, a->y - 0.5 * overlap * ey / d));
+              b->x = PetscMin(L - rb, PetscMax(rb, b->x + 0.5 * overlap * ex / d));
+              b->y = PetscMin(L - rb, PetscMax(rb, b->y + 0.5 * overlap * ey / d));
+            }
+  }
+  return worst;
+}
+
+PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, unsigned long seed, double relax_tol, PnPack *pack)
 {
   gsl_rng  *rng;
-  double    area = 0, L, cell, *dx;
+  double    area = 0, L, worst = 0;
   PetscInt  nc, *head, *next, sweep;
   const int max_sweeps = 20000;
 
@@ -224,48 +263,23 @@ PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, un
   pack->box[0] = pack->box[2] = 0;
   pack->box[1] = pack->box[3] = L;
 
-  nc   = PetscMax(1, (PetscInt)(L / (2 * rmax)));
-  cell = L / nc;
-  PetscCall(PetscMalloc3(nc * nc, &head, n, &next, 2 * n, &dx));
-  for (sweep = 0; sweep < max_sweeps; sweep++) {
-    double worst = 0;
-    for (PetscInt c = 0; c < nc * nc; c++) head[c] = -1;
+  nc = PetscMax(1, (PetscInt)(L / (2 * rmax)));
+  PetscCall(PetscMalloc2(nc * nc, &head, n, &next));
+  for (sweep = 0; sweep < max_sweeps; sweep++)
+    if ((worst = relax_sweep(pack, L, nc, head, next, sweep)) <= relax_tol * rmin) break;
+  /* An affine expansion by 1 / (1 - eps) with eps = worst / (2 rmin) removes
+   * every remaining overlap exactly and keeps the radii. */
+  if (sweep < max_sweeps && worst > 0) {
+    const double grow = 1.0 / (1.0 - worst / (2 * rmin));
     for (PetscInt i = 0; i < n; i++) {
-      PetscInt cx = PetscMin(nc - 1, (PetscInt)(pack->disk[i].x / cell)), cy = PetscMin(nc - 1, (PetscInt)(pack->disk[i].y / cell));
-      next[i]           = head[cy * nc + cx];
-      head[cy * nc + cx] = i;
+      pack->disk[i].x *= grow;
+      pack->disk[i].y *= grow;
     }
-    PetscCall(PetscArrayzero(dx, 2 * n));
-    for (PetscInt cy = 0; cy < nc; cy++)
-      for (PetscInt cx = 0; cx < nc; cx++)
-        for (PetscInt i = head[cy * nc + cx]; i >= 0; i = next[i])
-          for (PetscInt ny = PetscMax(0, cy - 1); ny <= PetscMin(nc - 1, cy + 1); ny++)
-            for (PetscInt nx = PetscMax(0, cx - 1); nx <= PetscMin(nc - 1, cx + 1); nx++)
-              for (PetscInt j = head[ny * nc + nx]; j >= 0; j = next[j]) {
-                const PnDisk *a = &pack->disk[i], *b = &pack->disk[j];
-                double        ex, ey, d, overlap;
-                if (j <= i) continue;
-                ex      = b->x - a->x;
-                ey      = b->y - a->y;
-                d       = sqrt(ex * ex + ey * ey);
-                overlap = a->r + b->r - d;
-                if (overlap <= 0) continue;
-                worst = PetscMax(worst, overlap);
-                if (d == 0) { ex = 1; ey = 0; d = 1; } /* coincident centres: any direction separates them */
-                dx[2 * i] -= 0.5 * overlap * ex / d;
-                dx[2 * i + 1] -= 0.5 * overlap * ey / d;
-                dx[2 * j] += 0.5 * overlap * ex / d;
-                dx[2 * j + 1] += 0.5 * overlap * ey / d;
-              }
-    if (worst <= overlap_tol * rmin) break;
-    for (PetscInt i = 0; i < n; i++) {
-      PnDisk *a = &pack->disk[i];
-      a->x      = PetscMin(L - a->r, PetscMax(a->r, a->x + dx[2 * i]));
-      a->y      = PetscMin(L - a->r, PetscMax(a->r, a->y + dx[2 * i + 1]));
-    }
+    pack->box[1] = pack->box[3] = L * grow;
   }
-  PetscCall(PetscFree3(head, next, dx));
+  PetscCall(PetscFree2(head, next));
+  PetscCall(PetscInfo(NULL, "random pack: %" PetscInt_FMT " disks relaxed in %" PetscInt_FMT " sweeps\n", n, sweep));
   PetscCheck(sweep < max_sweeps, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
-             "random pack: overlaps did not relax below %g rmin in %d sweeps (phi %g too close to jamming?)", overlap_tol, max_sweeps, phi);
+             "random pack: overlaps did not relax below %g rmin in %d sweeps (phi %g too close to jamming?)", relax_tol, max_sweeps, phi);
   PetscFunctionReturn(0);
 }

@@ -32,8 +32,10 @@ PetscErrorCode PnPackTriangular(double radius, double gap, PetscInt rows, PetscI
 PetscErrorCode PnPackSquare(double radius, double gap, PetscInt rows, PetscInt cols, PnPack *pack);
 /* Dense random polydisperse pack: n disks with radii uniform in
  * [rmin, rmax], in a square box sized for packing fraction phi, relaxed
- * until no pair overlaps by more than overlap_tol * rmin. */
+ * until no pair overlaps by more than relax_tol * rmin, then expanded
+ * affinely (radii kept) so that no pair overlaps at all; the final packing
+ * fraction is phi (1 - relax_tol / 2)^2 or more. */
 PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, unsigned long seed,
-                            double overlap_tol, PnPack *pack);
+                            double relax_tol, PnPack *pack);
 
 #endif

@@ -1,0 +1,115 @@
+/* Pore and throat geometry from the current grain positions: O(corners),
+ * no allocation, so it runs every coupling step. */
+#include "porenet_impl.h"
+
+/* Area of the lens shared by two disks at centre distance d < ra + rb. */
+static double lens_area(double d, double ra, double rb)
+{
+  double ca, cb, k;
+  if (d <= PetscAbsReal(ra - rb)) return PETSC_PI * PetscSqr(PetscMin(ra, rb));
+  ca = PetscClipInterval((d * d + ra * ra - rb * rb) / (2 * d * ra), -1.0, 1.0);
+  cb = PetscClipInterval((d * d + rb * rb - ra * ra) / (2 * d * rb), -1.0, 1.0);
+  k  = (-d + ra + rb) * (d + ra - rb) * (d - ra + rb) * (d + ra + rb);
+  return ra * ra * PetscAcosReal(ca) + rb * rb * PetscAcosReal(cb) - 0.5 * PetscSqrtReal(PetscMax(k, 0.0));
+}
+
+/* Unit vector from grain g along throat t. */
+static void direction_from(const PnNetwork net, PetscInt t, PetscInt g, double *ux, double *uy)
+{
+  const double s = net->throat[t].a == g ? 1.0 : -1.0;
+  *ux            = s * net->throat_dir[2 * t];
+  *uy            = s * net->throat_dir[2 * t + 1];
+}
+
+PetscErrorCode PnNetworkRefreshConductances(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat  *th = &net->throat[t];
+    const double     ra = net->grain[th->a].r, rb = net->grain[th->b].r;
+    PnThroatGeometry g;
+    g.gap               = net->throat_gap[t];
+    g.length            = net->throat_length[t];
+    g.r_harmonic        = 2 * ra * rb / (ra + rb);
+    g.bonded            = th->bond >= 0 ? PETSC_TRUE : PETSC_FALSE;
+    g.intact            = th->bond >= 0 ? net->bond[th->bond].intact : PETSC_FALSE;
+    net->throat_cond[t] = net->model->conductance(&net->cpar, &g);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
+{
+  const double min_length = 1e-2 * net->r_mean, min_area = 1e-6 * net->r_mean * net->r_mean;
+  PetscInt     clamped    = 0;
+
+  PetscFunctionBeginUser;
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnDisk *a = &net->grain[net->throat[t].a], *b = &net->grain[net->throat[t].b];
+    double        ex = b->x - a->x, ey = b->y - a->y, d = PetscSqrtReal(ex * ex + ey * ey);
+    net->throat_dir[2 * t]     = ex / d;
+    net->throat_dir[2 * t + 1] = ey / d;
+    net->throat_gap[t]         = d - a->r - b->r;
+  }
+  for (PetscInt p = 0; p < net->npore; p++) {
+    const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
+    const PnDisk  *o = &net->grain[net->cell_grain[s]];
+    double         nx = 0, ny = 0, area2 = 0, sectors = 0;
+    for (PetscInt k = 0; k < m; k++) {
+      const PetscInt g = net->cell_grain[s + k];
+      const PnDisk  *c = &net->grain[g], *n = &net->grain[net->cell_grain[s + (k + 1) % m]];
+      double         tnx, tny, tpx, tpy, theta;
+      nx += c->x;
+      ny += c->y;
+      area2 += (c->x - o->x) * (n->y - o->y) - (c->y - o->y) * (n->x - o->x);
+      direction_from(net, net->corner_throat_next[s + k], g, &tnx, &tny);
+      direction_from(net, net->corner_throat_next[s + (k + m - 1) % m], g, &tpx, &tpy);
+      theta = PetscAtan2Real(tnx * tpy - tny * tpx, tnx * tpx + tny * tpy);
+      sectors += 0.5 * c->r * c->r * theta;
+      /* Pressure on the arc from direction t_next ccw to t_prev:
+       * -p h r * integral of the outward normal = -p h r (tp_y - tn_y, tn_x - tp_x).
+       * Neighbouring cells share the throat directions exactly, so around an
+       * interior grain these sum to zero to round-off. */
+      net->corner_force[2 * (s + k)]     = -c->r * (tpy - tny);
+      net->corner_force[2 * (s + k) + 1] = -c->r * (tnx - tpx);
+    }
+    net->pore_node[2 * p]     = nx / m;
+    net->pore_node[2 * p + 1] = ny / m;
+    net->pore_area[p]         = 0.5 * area2 - sectors;
+  }
+  /* Overlapping neighbours: both sectors covered the half-lens inside the
+   * cell, so it was subtracted twice. */
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    if (net->throat_gap[t] < 0) {
+      const double ra = net->grain[th->a].r, rb = net->grain[th->b].r, half = 0.5 * lens_area(net->throat_gap[t] + ra + rb, ra, rb);
+      net->pore_area[th->p] += half;
+      if (th->q >= 0) net->pore_area[th->q] += half;
+    }
+  }
+  for (PetscInt p = 0; p < net->npore; p++) {
+    if (net->pore_area[p] < min_area) {
+      net->pore_area[p] = min_area;
+      clamped++;
+    }
+    net->pore_volume[p] = net->pore_area[p] * net->h;
+  }
+  if (clamped) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " pores closed by overlaps were given area %g\n", clamped, min_area));
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    const double   *np = &net->pore_node[2 * th->p];
+    double          L;
+    if (th->q >= 0) L = PetscSqrtReal(PetscSqr(np[0] - net->pore_node[2 * th->q]) + PetscSqr(np[1] - net->pore_node[2 * th->q + 1]));
+    else {
+      switch ((PnSide)(-1 - th->q)) {
+      case PN_SIDE_XMIN: L = np[0] - net->box[0]; break;
+      case PN_SIDE_XMAX: L = net->box[1] - np[0]; break;
+      case PN_SIDE_YMIN: L = np[1] - net->box[2]; break;
+      default: L = net->box[3] - np[1]; break;
+      }
+    }
+    net->throat_length[t] = PetscMax(L, min_length);
+  }
+  PetscCall(PnNetworkRefreshConductances(net));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,565 @@
+/* The PnNetwork object: inputs, options, set-up and the update that keeps
+ * pore identities across grain motion. */
+#include <stdlib.h>
+
+#include "porenet_impl.h"
+
+const char *const PnSideNames[] = {"xmin", "xmax", "ymin", "ymax"};
+
+PetscLogEvent PN_EVENT_TRIANGULATE, PN_EVENT_UPDATE, PN_EVENT_GEOMETRY, PN_EVENT_ASSEMBLE, PN_EVENT_SOLVE, PN_EVENT_FORCES;
+
+static PetscErrorCode register_events(void)
+{
+  static PetscBool done = PETSC_FALSE;
+  PetscClassId     id;
+
+  PetscFunctionBeginUser;
+  if (done) PetscFunctionReturn(0);
+  PetscCall(PetscClassIdRegister("PoreNetwork", &id));
+  PetscCall(PetscLogEventRegister("PnTriangulate", id, &PN_EVENT_TRIANGULATE));
+  PetscCall(PetscLogEventRegister("PnUpdate", id, &PN_EVENT_UPDATE));
+  PetscCall(PetscLogEventRegister("PnGeometry", id, &PN_EVENT_GEOMETRY));
+  PetscCall(PetscLogEventRegister("PnAssemble", id, &PN_EVENT_ASSEMBLE));
+  PetscCall(PetscLogEventRegister("PnSolve", id, &PN_EVENT_SOLVE));
+  PetscCall(PetscLogEventRegister("PnForces", id, &PN_EVENT_FORCES));
+  done = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkCreate(PnNetwork *net)
+{
+  PnNetwork n;
+
+  PetscFunctionBeginUser;
+  PetscCall(register_events());
+  PetscCall(PetscNew(&n));
+  n->mu                   = 1.0e-3; /* brine near 20 C */
+  n->Kf                   = 2.2e9;
+  n->h                    = 0;      /* 0: one mean grain diameter */
+  n->cpar.residual_factor = 0.1;
+  n->cpar.min_gap         = 0;
+  n->update_tol           = 1e-3;
+  n->hull_max_gap         = 1.0;
+  n->pc_reuse_max         = 10;
+  PetscCall(PnConductanceModelFind("aperture", &n->model));
+  PetscCall(KSPCreate(PETSC_COMM_SELF, &n->ksp));
+  PetscCall(KSPSetType(n->ksp, KSPCG));
+  PetscCall(KSPSetNormType(n->ksp, KSP_NORM_UNPRECONDITIONED));
+  PetscCall(KSPSetTolerances(n->ksp, 1e-10, 1e-300, PETSC_DEFAULT, 10000));
+  PetscCall(KSPSetInitialGuessNonzero(n->ksp, PETSC_TRUE));
+  {
+    PC pc;
+    PetscCall(KSPGetPC(n->ksp, &pc));
+    PetscCall(PCSetType(pc, PCHYPRE)); /* BoomerAMG: GAMG needed 20x more iterations here */
+  }
+  *net = n;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode free_geometry(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscFree3(net->pore_area, net->pore_volume, net->pore_node));
+  PetscCall(PetscFree4(net->throat_gap, net->throat_length, net->throat_cond, net->throat_dir));
+  PetscCall(PetscFree(net->corner_force));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode alloc_geometry(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc3(net->npore + 1, &net->pore_area, net->npore + 1, &net->pore_volume, 2 * net->npore + 1, &net->pore_node));
+  PetscCall(PetscMalloc4(net->nthroat + 1, &net->throat_gap, net->nthroat + 1, &net->throat_length, net->nthroat + 1, &net->throat_cond,
+                         2 * net->nthroat + 1, &net->throat_dir));
+  PetscCall(PetscMalloc1(2 * net->ncorner + 1, &net->corner_force));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkDestroy(PnNetwork *net)
+{
+  PetscFunctionBeginUser;
+  if (!*net) PetscFunctionReturn(0);
+  PetscCall(PnNetworkFreeSolver(*net));
+  PetscCall(KSPDestroy(&(*net)->ksp));
+  PetscCall(free_geometry(*net));
+  PetscCall(PnNetworkFreeTopology(*net));
+  PetscCall(PetscFree((*net)->pressure));
+  PetscCall(PetscFree((*net)->volume_prev));
+  PetscCall(PetscFree((*net)->grain));
+  PetscCall(PetscFree((*net)->bond));
+  PetscCall(PetscFree((*net)->bond_slot));
+  PetscCall(PetscFree(*net));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode check_disks(PetscInt n, const PnDisk *d)
+{
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < n; i++) {
+    PetscCheck(PetscIsNormalReal(d[i].x) || d[i].x == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "disk %" PetscInt_FMT ": x = %g is not finite", i,
+               d[i].x);
+    PetscCheck(PetscIsNormalReal(d[i].y) || d[i].y == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "disk %" PetscInt_FMT ": y = %g is not finite", i,
+               d[i].y);
+    PetscCheck(PetscIsNormalReal(d[i].r) && d[i].r > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+               "disk %" PetscInt_FMT ": radius %g is not positive and finite", i, d[i].r);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetDisks(PnNetwork net, PetscInt n, const PnDisk *disks)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(!net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "disks are set before PnNetworkSetUp(); move them with PnNetworkUpdate()");
+  PetscCall(check_disks(n, disks));
+  PetscCall(PetscFree(net->grain));
+  PetscCall(PetscMalloc1(n + 1, &net->grain));
+  PetscCall(PetscArraycpy(net->grain, disks, n));
+  net->ngrain = n;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetBox(PnNetwork net, const double box[4])
+{
+  PetscFunctionBeginUser;
+  PetscCheck(box[1] > box[0] && box[3] > box[2], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "box [%g, %g] x [%g, %g] is empty", box[0], box[1], box[2],
+             box[3]);
+  PetscCall(PetscArraycpy(net->box, box, 4));
+  net->box_set = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetBoundary(PnNetwork net, PnSide side, PnBCType type, double pressure)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(side >= 0 && side < PN_NSIDES, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "no box side %d", (int)side);
+  PetscCheck(type == PN_BC_NOFLOW || PetscIsNormalReal(pressure) || pressure == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+             "boundary pressure on %s is not finite", PnSideNames[side]);
+  net->bc_type[side]     = type;
+  net->bc_pressure[side] = type == PN_BC_PRESSURE ? pressure : 0;
+  net->pc_age            = net->pc_reuse_max; /* a new operator: no reuse */
+  PetscFunctionReturn(0);
+}
+
+typedef struct {
+  PnBond   bond;
+  PetscInt input;
+} InputBond;
+
+static int compare_bonds(const void *pa, const void *pb)
+{
+  const PnBond *a = &((const InputBond *)pa)->bond, *b = &((const InputBond *)pb)->bond;
+  if (a->a != b->a) return a->a < b->a ? -1 : 1;
+  return (a->b > b->b) - (a->b < b->b);
+}
+
+/* Bonds are kept sorted by grain pair for lookup from throats; bond_slot
+ * maps the caller's order onto them for PnNetworkSetBondStates(). */
+PetscErrorCode PnNetworkSetBonds(PnNetwork net, PetscInt n, const PnBond *bonds)
+{
+  InputBond *s;
+
+  PetscFunctionBeginUser;
+  PetscCheck(!net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "bonds are set before PnNetworkSetUp(); change their state with PnNetworkSetBondStates()");
+  PetscCall(PetscMalloc1(n + 1, &s));
+  for (PetscInt i = 0; i < n; i++) {
+    PetscCheck(bonds[i].a >= 0 && bonds[i].b >= 0 && bonds[i].a != bonds[i].b, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+               "bond %" PetscInt_FMT " joins grains %" PetscInt_FMT " and %" PetscInt_FMT, i, bonds[i].a, bonds[i].b);
+    s[i].bond = (PnBond){PetscMin(bonds[i].a, bonds[i].b), PetscMax(bonds[i].a, bonds[i].b), bonds[i].intact ? PETSC_TRUE : PETSC_FALSE};
+    s[i].input = i;
+  }
+  qsort(s, (size_t)n, sizeof(*s), compare_bonds);
+  PetscCall(PetscFree(net->bond));
+  PetscCall(PetscFree(net->bond_slot));
+  PetscCall(PetscMalloc1(n + 1, &net->bond));
+  PetscCall(PetscMalloc1(n + 1, &net->bond_slot));
+  for (PetscInt i = 0; i < n; i++) {
+    if (i > 0 && !compare_bonds(&s[i], &s[i - 1])) {
+      PetscInt a = s[i].bond.a, b = s[i].bond.b;
+      PetscCall(PetscFree(s));
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "grains %" PetscInt_FMT " and %" PetscInt_FMT " are bonded twice", a, b);
+    }
+    net->bond[i]                = s[i].bond;
+    net->bond_slot[s[i].input] = i;
+  }
+  net->nbond = n;
+  PetscCall(PetscFree(s));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetBondStates(PnNetwork net, const PetscBool *intact)
+{
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < net->nbond; i++) net->bond[net->bond_slot[i]].intact = intact[i] ? PETSC_TRUE : PETSC_FALSE;
+  if (net->setup) PetscCall(PnNetworkRefreshConductances(net));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetThickness(PnNetwork net, double h)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(h > 0 && PetscIsNormalReal(h), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "thickness %g must be positive", h);
+  net->h = h;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetFluid(PnNetwork net, double viscosity, double bulk_modulus)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(viscosity > 0 && PetscIsNormalReal(viscosity), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "viscosity %g must be positive", viscosity);
+  PetscCheck(bulk_modulus > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "bulk modulus %g must be positive (infinite: incompressible)", bulk_modulus);
+  net->mu     = viscosity;
+  net->Kf     = bulk_modulus;
+  net->pc_age = net->pc_reuse_max;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetConductanceModel(PnNetwork net, const char *name)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PnConductanceModelFind(name, &net->model));
+  net->pc_age = net->pc_reuse_max;
+  if (net->setup) PetscCall(PnNetworkRefreshConductances(net));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode parse_boundary(PnNetwork net, PnSide side, const char *value)
+{
+  PetscBool noflow;
+  char     *end;
+  double    p;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscStrcasecmp(value, "noflow", &noflow));
+  if (noflow) PetscCall(PnNetworkSetBoundary(net, side, PN_BC_NOFLOW, 0));
+  else {
+    p = strtod(value, &end);
+    PetscCheck(end != value && *end == '\0', PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
+               "-porenet_bc_%s: expected 'noflow' or a pressure in Pa, got '%s'", PnSideNames[side], value);
+    PetscCall(PnNetworkSetBoundary(net, side, PN_BC_PRESSURE, p));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
+{
+  char      model[64], bc[64];
+  double    box[4];
+  PetscInt  nbox = 4;
+  PetscBool set;
+  double    mu = net->mu, Kf = net->Kf, h = net->h;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscStrncpy(model, net->model->name, sizeof(model)));
+  PetscOptionsBegin(PETSC_COMM_SELF, NULL, "Pore network (porenet)", NULL);
+  PetscCall(PetscOptionsReal("-porenet_thickness", "Out-of-plane thickness h (m); default one mean grain diameter", NULL, h, &h, &set));
+  if (set) PetscCall(PnNetworkSetThickness(net, h));
+  PetscCall(PetscOptionsReal("-porenet_viscosity", "Brine viscosity mu (Pa s)", NULL, mu, &mu, NULL));
+  PetscCall(PetscOptionsReal("-porenet_bulk_modulus", "Brine bulk modulus K_f (Pa); inf for incompressible", NULL, Kf, &Kf, NULL));
+  PetscCall(PnNetworkSetFluid(net, mu, Kf));
+  PetscCall(PetscOptionsString("-porenet_conductance", "Throat conductance model: aperture, bond-gated", NULL, model, model, sizeof(model), NULL));
+  PetscCall(PnNetworkSetConductanceModel(net, model));
+  PetscCall(PetscOptionsReal("-porenet_residual_aperture", "aperture model: virtual aperture of touching disks, a_res = beta * r_harmonic (beta)", NULL,
+                             net->cpar.residual_factor, &net->cpar.residual_factor, NULL));
+  PetscCheck(net->cpar.residual_factor >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_residual_aperture must be >= 0");
+  PetscCall(PetscOptionsReal("-porenet_min_gap", "bond-gated model: smallest gap w_min (m) of an open throat", NULL, net->cpar.min_gap, &net->cpar.min_gap,
+                             NULL));
+  PetscCall(PetscOptionsRealArray("-porenet_box", "Domain xmin,xmax,ymin,ymax (m); default the pack's box", NULL, box, &nbox, &set));
+  if (set) {
+    PetscCheck(nbox == 4, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "-porenet_box needs four numbers xmin,xmax,ymin,ymax, got %" PetscInt_FMT, nbox);
+    PetscCall(PnNetworkSetBox(net, box));
+  }
+  for (int s = 0; s < PN_NSIDES; s++) {
+    char key[32], help[96];
+    PetscCall(PetscSNPrintf(key, sizeof(key), "-porenet_bc_%s", PnSideNames[s]));
+    PetscCall(PetscSNPrintf(help, sizeof(help), "Boundary on %s: noflow, or a fixed pressure (Pa)", PnSideNames[s]));
+    PetscCall(PetscOptionsString(key, help, NULL, "noflow", bc, sizeof(bc), &set));
+    if (set) PetscCall(parse_boundary(net, (PnSide)s, bc));
+  }
+  PetscCall(PetscOptionsReal("-porenet_update_tol", "Tolerated violation of the local power test (/ r_mean^2) before a rebuild", NULL, net->update_tol,
+                             &net->update_tol, NULL));
+  PetscCall(PetscOptionsReal("-porenet_hull_max_gap", "Peel hull cells whose hull throat is wider than this many mean diameters", NULL,
+                             net->hull_max_gap, &net->hull_max_gap, NULL));
+  PetscCall(PetscOptionsInt("-porenet_pc_reuse", "Reuse the preconditioner for up to this many solves while the topology is unchanged", NULL,
+                            net->pc_reuse_max, &net->pc_reuse_max, NULL));
+  PetscOptionsEnd();
+  PetscCall(KSPSetFromOptions(net->ksp));
+  {
+    /* a direct solve (-ksp_type preonly) cannot start from a guess */
+    PetscBool preonly;
+    PetscCall(PetscObjectTypeCompare((PetscObject)net->ksp, KSPPREONLY, &preonly));
+    if (preonly) PetscCall(KSPSetInitialGuessNonzero(net->ksp, PETSC_FALSE));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* The convex hull of a random pack bridges the dents of its boundary with
+ * long, thin cells whose hull throats are wider than any throat inside a
+ * pack; as slots they would carry more flow than the rest of the sample.
+ * Peel such cells, layer by layer, so the boundary of the network follows
+ * the grains. Returns the number of cells removed. */
+static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
+{
+  const double max_gap = net->hull_max_gap * 2 * net->r_mean;
+  PetscBool   *drop;
+  PetscInt     np = 0, nc = 0;
+
+  PetscFunctionBeginUser;
+  *removed = 0;
+  PetscCall(PetscCalloc1(net->npore + 1, &drop));
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    const PnDisk   *a = &net->grain[th->a], *b = &net->grain[th->b];
+    if (th->q < 0 && PetscSqrtReal(PetscSqr(a->x - b->x) + PetscSqr(a->y - b->y)) - a->r - b->r > max_gap && !drop[th->p]) {
+      drop[th->p] = PETSC_TRUE;
+      (*removed)++;
+    }
+  }
+  if (*removed && *removed < net->npore) {
+    for (PetscInt p = 0; p < net->npore; p++) {
+      const PetscInt s = net->cell_ptr[p], e = net->cell_ptr[p + 1];
+      if (drop[p]) continue;
+      net->cell_ptr[np++] = nc;
+      for (PetscInt k = s; k < e; k++) net->cell_grain[nc++] = net->cell_grain[k];
+    }
+    net->cell_ptr[np] = nc;
+    net->npore        = np;
+    PetscCall(PetscFree(net->throat));
+    PetscCall(PetscFree(net->corner_throat_next));
+  } else *removed = 0; /* nothing to peel, or nothing would be left */
+  PetscCall(PetscFree(drop));
+  PetscFunctionReturn(0);
+}
+
+/* Topology from scratch: cells, throats, geometry arrays and matrix. */
+static PetscErrorCode build_topology(PnNetwork net)
+{
+  PetscInt removed;
+
+  PetscFunctionBeginUser;
+  PetscCall(free_geometry(net));
+  PetscCall(PnNetworkFreeTopology(net));
+  PetscCall(PetscLogEventBegin(PN_EVENT_TRIANGULATE, 0, 0, 0, 0));
+  PetscCall(PnTriangulate(net->ngrain, net->grain, &net->npore, &net->cell_ptr, &net->cell_grain));
+  do {
+    PetscCall(PnNetworkBuildThroats(net));
+    PetscCall(peel_hull(net, &removed));
+  } while (removed);
+  PetscCall(PetscLogEventEnd(PN_EVENT_TRIANGULATE, 0, 0, 0, 0));
+  PetscCall(alloc_geometry(net));
+  PetscCall(PetscLogEventBegin(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
+  PetscCall(PnNetworkComputeGeometry(net));
+  PetscCall(PetscLogEventEnd(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
+  PetscCall(PnNetworkBuildMatrixPattern(net));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetUp(PnNetwork net)
+{
+  double rsum = 0;
+
+  PetscFunctionBeginUser;
+  PetscCheck(!net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "PnNetworkSetUp() called twice");
+  PetscCheck(net->ngrain >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "a pore needs at least three disks; the pack has %" PetscInt_FMT, net->ngrain);
+  for (PetscInt i = 0; i < net->nbond; i++)
+    PetscCheck(net->bond[i].b < net->ngrain, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+               "bond between grains %" PetscInt_FMT " and %" PetscInt_FMT " names a grain beyond the %" PetscInt_FMT " disks", net->bond[i].a, net->bond[i].b,
+               net->ngrain);
+  if (!net->box_set) {
+    PnPack pack = {net->ngrain, net->grain, PETSC_FALSE, {0, 0, 0, 0}};
+    PetscCall(PnPackGetBox(&pack, net->box));
+  }
+  for (PetscInt i = 0; i < net->ngrain; i++) {
+    const PnDisk *d = &net->grain[i];
+    PetscCheck(d->x >= net->box[0] && d->x <= net->box[1] && d->y >= net->box[2] && d->y <= net->box[3], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+               "disk %" PetscInt_FMT " at (%g, %g) has its centre outside the box [%g, %g] x [%g, %g]", i, d->x, d->y, net->box[0], net->box[1], net->box[2],
+               net->box[3]);
+    rsum += d->r;
+  }
+  net->r_mean = rsum / net->ngrain;
+  if (net->h <= 0) net->h = 2 * net->r_mean; /* one mean diameter */
+  net->cpar.thickness = net->h;
+  net->cpar.viscosity = net->mu;
+  PetscCall(build_topology(net));
+  PetscCall(PetscCalloc1(net->npore + 1, &net->pressure));
+  PetscCall(PetscMalloc1(net->npore + 1, &net->volume_prev));
+  PetscCall(PetscArraycpy(net->volume_prev, net->pore_volume, net->npore));
+  net->have_volume_prev = PETSC_TRUE;
+  net->setup            = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+/* Pores are identified by their set of grains. */
+typedef struct {
+  PetscInt key[4]; /* m, then the three smallest grain ids */
+  PetscInt pore;
+} PoreKey;
+
+static int compare_pore_keys(const void *pa, const void *pb)
+{
+  const PoreKey *a = pa, *b = pb;
+  for (int k = 0; k < 4; k++)
+    if (a->key[k] != b->key[k]) return a->key[k] < b->key[k] ? -1 : 1;
+  return 0;
+}
+
+static void pore_key(const PetscInt *ptr, const PetscInt *grain, PetscInt p, PoreKey *k)
+{
+  const PetscInt s = ptr[p], m = ptr[p + 1] - s;
+  PetscInt       lo[3] = {PETSC_MAX_INT, PETSC_MAX_INT, PETSC_MAX_INT};
+  for (PetscInt i = 0; i < m; i++) {
+    PetscInt g = grain[s + i];
+    if (g < lo[0]) { lo[2] = lo[1]; lo[1] = lo[0]; lo[0] = g; }
+    else if (g < lo[1]) { lo[2] = lo[1]; lo[1] = g; }
+    else if (g < lo[2]) lo[2] = g;
+  }
+  k->key[0] = m;
+  k->key[1] = lo[0];
+  k->key[2] = lo[1];
+  k->key[3] = lo[2];
+  k->pore   = p;
+}
+
+/* Same grains (as sets; both lists are ccw, so a rotation of each other). */
+static PetscBool same_cell(const PetscInt *a, const PetscInt *b, PetscInt m)
+{
+  PetscInt shift;
+  for (shift = 0; shift < m && b[shift] != a[0]; shift++) {}
+  if (shift == m) return PETSC_FALSE;
+  for (PetscInt i = 0; i < m; i++)
+    if (a[i] != b[(i + shift) % m]) return PETSC_FALSE;
+  return PETSC_TRUE;
+}
+
+/* After a rebuild: pores with the grains of an old pore inherit its state;
+ * new pores take the mean of the pressures around their grains. */
+static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const PetscInt *old_ptr, const PetscInt *old_grain, const double *old_p,
+                                  const double *old_v, PnUpdateInfo *info)
+{
+  PoreKey  *old_keys;
+  double   *grain_p, *grain_w, *p, *v;
+  PetscBool *used;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(old_npore + 1, &old_keys));
+  PetscCall(PetscCalloc2(net->ngrain, &grain_p, net->ngrain, &grain_w));
+  PetscCall(PetscCalloc1(old_npore + 1, &used));
+  PetscCall(PetscMalloc1(net->npore + 1, &p));
+  PetscCall(PetscMalloc1(net->npore + 1, &v));
+  for (PetscInt q = 0; q < old_npore; q++) {
+    pore_key(old_ptr, old_grain, q, &old_keys[q]);
+    for (PetscInt k = old_ptr[q]; k < old_ptr[q + 1]; k++) {
+      grain_p[old_grain[k]] += old_p[q];
+      grain_w[old_grain[k]] += 1;
+    }
+  }
+  qsort(old_keys, (size_t)old_npore, sizeof(*old_keys), compare_pore_keys);
+  info->pores_kept = info->pores_new = 0;
+  for (PetscInt i = 0; i < net->npore; i++) {
+    PoreKey  k, *hit;
+    PetscInt m = net->cell_ptr[i + 1] - net->cell_ptr[i];
+    pore_key(net->cell_ptr, net->cell_grain, i, &k);
+    hit = bsearch(&k, old_keys, (size_t)old_npore, sizeof(*old_keys), compare_pore_keys);
+    if (hit && same_cell(&net->cell_grain[net->cell_ptr[i]], &old_grain[old_ptr[hit->pore]], m)) {
+      p[i]            = old_p[hit->pore];
+      v[i]            = old_v[hit->pore];
+      used[hit->pore] = PETSC_TRUE;
+      info->pores_kept++;
+    } else {
+      double sum = 0, w = 0;
+      for (PetscInt c = net->cell_ptr[i]; c < net->cell_ptr[i + 1]; c++) {
+        PetscInt g = net->cell_grain[c];
+        if (grain_w[g] > 0) {
+          sum += grain_p[g] / grain_w[g];
+          w += 1;
+        }
+      }
+      p[i] = w > 0 ? sum / w : 0;
+      v[i] = net->pore_volume[i]; /* no history: no volume-change source */
+      info->pores_new++;
+    }
+  }
+  info->pores_gone = 0;
+  for (PetscInt q = 0; q < old_npore; q++) info->pores_gone += used[q] ? 0 : 1;
+  PetscCall(PetscFree(net->pressure));
+  PetscCall(PetscFree(net->volume_prev));
+  net->pressure    = p;
+  net->volume_prev = v;
+  PetscCall(PetscFree(old_keys));
+  PetscCall(PetscFree2(grain_p, grain_w));
+  PetscCall(PetscFree(used));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo *info)
+{
+  PnUpdateInfo dummy;
+
+  PetscFunctionBeginUser;
+  if (!info) info = &dummy;
+  PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before PnNetworkUpdate()");
+  PetscCall(check_disks(net->ngrain, disks));
+  PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
+  PetscCall(PetscArraycpy(net->grain, disks, net->ngrain));
+  PetscCall(PnNetworkPowerTest(net, &info->worst_power));
+  info->rebuilt = info->worst_power > net->update_tol ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
+  if (!info->rebuilt) {
+    info->pores_kept = net->npore;
+    info->pores_new = info->pores_gone = 0;
+    PetscCall(PetscLogEventBegin(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
+    PetscCall(PnNetworkComputeGeometry(net));
+    PetscCall(PetscLogEventEnd(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
+  } else {
+    PetscInt  old_npore = net->npore, *old_ptr, *old_grain;
+    double   *old_p = net->pressure, *old_v = net->volume_prev;
+    /* keep the old cells alive across the rebuild */
+    old_ptr = net->cell_ptr;
+    old_grain = net->cell_grain;
+    net->cell_ptr = net->cell_grain = NULL;
+    net->pressure = net->volume_prev = NULL;
+    PetscCall(build_topology(net));
+    net->pressure    = old_p;
+    net->volume_prev = old_v;
+    PetscCall(carry_state(net, old_npore, old_ptr, old_grain, old_p, old_v, info));
+    PetscCall(PetscFree(old_ptr));
+    PetscCall(PetscFree(old_grain));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetSizes(PnNetwork net, PetscInt *npores, PetscInt *nthroats)
+{
+  PetscFunctionBeginUser;
+  if (npores) *npores = net->npore;
+  if (nthroats) *nthroats = net->nthroat;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetPressures(PnNetwork net, const double **p)
+{
+  PetscFunctionBeginUser;
+  *p = net->pressure;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetPressures(PnNetwork net, const double *p)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscArraycpy(net->pressure, p, net->npore));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetPoreVolumes(PnNetwork net, const double **volume)
+{
+  PetscFunctionBeginUser;
+  *volume = net->pore_volume;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetSolveInfo(PnNetwork net, PetscInt *iterations, double *residual_norm)
+{
+  PetscFunctionBeginUser;
+  if (iterations) *iterations = net->last_iterations;
+  if (residual_norm) *residual_norm = net->last_rnorm;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,88 @@
+/* porenet: the pore network of a 2D disk pack and its brine pressures.
+ *
+ * Pores are the cells of the regular (power) triangulation of the disk
+ * centres with weights r^2; co-circular cells (lattices) stay one polygon
+ * pore instead of being split arbitrarily. Throats are the cell edges, each
+ * between the two grains of its edge; edges on the hull are throats to the
+ * box side they face. Pressures are gauge pressures (Pa); the exterior arcs
+ * of hull grains carry none.
+ *
+ * Life cycle, PETSc style:
+ *   PnNetworkCreate -> Set{Disks,Box,Boundary,Bonds,...} -> SetFromOptions
+ *   -> SetUp (triangulate + geometry) -> Solve{Steady,Transient}
+ *   -> [Update(moved disks) -> Solve...]* -> Destroy
+ */
+#ifndef PORENET_H
+#define PORENET_H
+
+#include <petscksp.h>
+
+#include "pack.h"
+
+typedef struct _p_PnNetwork *PnNetwork;
+
+typedef enum { PN_SIDE_XMIN, PN_SIDE_XMAX, PN_SIDE_YMIN, PN_SIDE_YMAX, PN_NSIDES } PnSide;
+typedef enum { PN_BC_NOFLOW, PN_BC_PRESSURE } PnBCType;
+extern const char *const PnSideNames[];
+
+typedef struct {
+  PetscInt  a, b;   /* grain indices */
+  PetscBool intact; /* an intact bond seals the throat for bond-gated flow */
+} PnBond;
+
+/* What PnNetworkUpdate did to the topology. */
+typedef struct {
+  PetscBool rebuilt;     /* the previous cells failed the validity test */
+  PetscInt  pores_kept;  /* pores whose grains are unchanged (state kept) */
+  PetscInt  pores_new;   /* pores created by the rebuild (state estimated) */
+  PetscInt  pores_gone;  /* previous pores that no longer exist */
+  double    worst_power; /* largest violation of the local power test / r^2 */
+} PnUpdateInfo;
+
+PetscErrorCode PnNetworkCreate(PnNetwork *net);
+PetscErrorCode PnNetworkDestroy(PnNetwork *net);
+
+/* Inputs. Disks and bonds are copied. */
+PetscErrorCode PnNetworkSetDisks(PnNetwork net, PetscInt n, const PnDisk *disks);
+PetscErrorCode PnNetworkSetBox(PnNetwork net, const double box[4]);
+PetscErrorCode PnNetworkSetBoundary(PnNetwork net, PnSide side, PnBCType type, double pressure);
+PetscErrorCode PnNetworkSetBonds(PnNetwork net, PetscInt n, const PnBond *bonds);
+/* Change intact flags of the bonds given to SetBonds (same order). */
+PetscErrorCode PnNetworkSetBondStates(PnNetwork net, const PetscBool *intact);
+PetscErrorCode PnNetworkSetThickness(PnNetwork net, double h);
+PetscErrorCode PnNetworkSetFluid(PnNetwork net, double viscosity, double bulk_modulus);
+PetscErrorCode PnNetworkSetConductanceModel(PnNetwork net, const char *name);
+/* -porenet_* options; also the KSP's -ksp_* and -pc_* options. */
+PetscErrorCode PnNetworkSetFromOptions(PnNetwork net);
+PetscErrorCode PnNetworkSetUp(PnNetwork net);
+
+/* Moved disks (same count and order as SetDisks): repair the network,
+ * keeping pore identities where the cells did not change. */
+PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo *info);
+
+/* Steady flow. Pores in clusters sealed from every fixed-pressure side keep
+ * their current pressure (their steady pressure is undetermined). */
+PetscErrorCode PnNetworkSolveSteady(PnNetwork net);
+/* One backward-Euler step of compressible flow over dt, with the pore
+ * volume change since the previous step as a source. */
+PetscErrorCode PnNetworkSolveTransient(PnNetwork net, double dt);
+
+/* Results. Arrays are owned by the network, valid until the next update. */
+PetscErrorCode PnNetworkGetSizes(PnNetwork net, PetscInt *npores, PetscInt *nthroats);
+PetscErrorCode PnNetworkGetPressures(PnNetwork net, const double **p);
+PetscErrorCode PnNetworkSetPressures(PnNetwork net, const double *p);
+PetscErrorCode PnNetworkGetPoreVolumes(PnNetwork net, const double **volume);
+/* Volumetric inflow (m^3/s, into the network) through one box side. */
+PetscErrorCode PnNetworkGetBoundaryInflow(PnNetwork net, PnSide side, double *inflow);
+/* Force of the pore pressures on every grain: f[2*i], f[2*i+1] (N). */
+PetscErrorCode PnNetworkComputeForces(PnNetwork net, double *f);
+PetscErrorCode PnNetworkGetSolveInfo(PnNetwork net, PetscInt *iterations, double *residual_norm);
+/* Permeability (m^2) across x or y of the box: unit pressure drop between
+ * the two opposite sides, no flow through the other two. */
+PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky);
+
+/* HDF5 file with grains, pores, throats and pressures, plus an XDMF
+ * sidecar (path with .xmf) for ParaView. */
+PetscErrorCode PnNetworkWriteHDF5(PnNetwork net, const char *path);
+
+#endif

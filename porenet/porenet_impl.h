@@ -1,0 +1,80 @@
+/* Private to porenet: the network object and the stage interfaces. */
+#ifndef PORENET_IMPL_H
+#define PORENET_IMPL_H
+
+#include "porenet.h"
+#include "conductance.h"
+
+/* A throat between pores p and q, across the edge of grains a and b
+ * (a -> b runs counter-clockwise around p). A hull throat has q < 0 and
+ * leads to box side -1 - q. */
+typedef struct {
+  PetscInt a, b, p, q;
+  PetscInt bond; /* index into bonds, -1 when the pair is not bonded */
+} PnThroat;
+
+struct _p_PnNetwork {
+  /* inputs */
+  PetscInt  ngrain;
+  PnDisk   *grain;
+  PetscInt  nbond;
+  PnBond   *bond;      /* sorted by (a, b), a < b */
+  PetscInt *bond_slot; /* caller's bond i is bond[bond_slot[i]] */
+  PetscBool box_set;
+  double    box[4];
+  PnBCType  bc_type[PN_NSIDES];
+  double    bc_pressure[PN_NSIDES];
+  double    h, mu, Kf;
+  PnConductanceParams           cpar;
+  const PnConductanceModel     *model;
+  double    update_tol;   /* tolerated local power-test violation, / r^2 */
+  double    hull_max_gap; /* widest hull throat kept, in mean diameters */
+  PetscBool setup;
+
+  /* topology: pore i has grains cell_grain[cell_ptr[i] .. cell_ptr[i+1]) ccw */
+  PetscInt  npore, ncorner;
+  PetscInt *cell_ptr, *cell_grain;
+  PetscInt *corner_throat_next; /* throat on edge corner k -> k+1 */
+  PetscInt  nthroat;
+  PnThroat *throat;
+
+  /* geometry, refreshed by every update */
+  double *pore_area, *pore_volume, *pore_node; /* node: 2 per pore */
+  double *throat_gap, *throat_length, *throat_cond;
+  double *throat_dir;    /* unit vector a -> b, 2 per throat */
+  double *corner_force;  /* force per unit p h on the corner's grain, 2 per corner */
+  double  r_mean;
+
+  /* state */
+  double *pressure, *volume_prev;
+  PetscBool have_volume_prev;
+
+  /* solver: fixed CSR pattern filled in place */
+  Mat       A;
+  Vec       x, rhs;
+  KSP       ksp;
+  PetscInt *diag_pos, *throat_pos; /* throat_pos: 2 per interior throat */
+  PetscInt  pc_reuse_max, pc_age, pc_iterations_ref;
+  PetscInt  last_iterations;
+  double    last_rnorm;
+  PetscInt  nnz;
+  PetscInt *cluster, *sealed; /* scratch, npore */
+};
+
+/* PETSc log events, one per stage (registered in network.c). */
+extern PetscLogEvent PN_EVENT_TRIANGULATE, PN_EVENT_UPDATE, PN_EVENT_GEOMETRY, PN_EVENT_ASSEMBLE, PN_EVENT_SOLVE, PN_EVENT_FORCES;
+
+/* triangulate.c: regular triangulation cells of the grains (ccw lists). */
+PetscErrorCode PnTriangulate(PetscInt n, const PnDisk *d, PetscInt *npore, PetscInt **cell_ptr, PetscInt **cell_grain);
+/* topology.c */
+PetscErrorCode PnNetworkBuildThroats(PnNetwork net);
+PetscErrorCode PnNetworkFreeTopology(PnNetwork net);
+PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst);
+/* geometry.c */
+PetscErrorCode PnNetworkComputeGeometry(PnNetwork net);
+PetscErrorCode PnNetworkRefreshConductances(PnNetwork net);
+/* solve.c */
+PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net);
+PetscErrorCode PnNetworkFreeSolver(PnNetwork net);
+
+#endif

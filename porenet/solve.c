@@ -1,0 +1,346 @@
+/* Brine pressure: assembly into a fixed CSR pattern filled in place, the KSP
+ * solve, and what follows from the pressures (boundary flow, grain forces,
+ * permeability).
+ *
+ * Pore i, backward Euler over dt (transient) or the dt -> infinity limit
+ * (steady):
+ *   (V_i/K_f)(p_i - p_i^n)/dt + sum_j g_ij (p_i - p_j) + sum_b g_ib (p_i - p_b)
+ *       = -(V_i - V_i^n)/dt
+ * The matrix is a weighted graph Laplacian plus a non-negative diagonal:
+ * symmetric positive (semi)definite, so CG with algebraic multigrid. */
+#include "porenet_impl.h"
+
+typedef struct {
+  PetscInt col, throat, end; /* end: 0 -> value at (p, q), 1 -> (q, p) */
+} RowEntry;
+
+static int compare_entries(const void *pa, const void *pb)
+{
+  const RowEntry *a = pa, *b = pb;
+  return (a->col > b->col) - (a->col < b->col);
+}
+
+PetscErrorCode PnNetworkFreeSolver(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  PetscCall(MatDestroy(&net->A));
+  PetscCall(VecDestroy(&net->x));
+  PetscCall(VecDestroy(&net->rhs));
+  PetscCall(PetscFree(net->diag_pos));
+  PetscCall(PetscFree(net->throat_pos));
+  PetscCall(PetscFree(net->cluster));
+  PetscCall(PetscFree(net->sealed));
+  PetscFunctionReturn(0);
+}
+
+/* The pattern holds every interior throat, open or not: a closed throat
+ * contributes an exact zero, so gating never changes the pattern and the
+ * values can be refilled in place every step. */
+PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net)
+{
+  const PetscInt n = net->npore;
+  PetscInt      *ia, *ja, *count, nnz = 0;
+  RowEntry      *ent;
+  PetscInt      *start;
+
+  PetscFunctionBeginUser;
+  PetscCall(PnNetworkFreeSolver(net));
+  PetscCall(PetscCalloc1(n + 1, &count));
+  for (PetscInt t = 0; t < net->nthroat; t++)
+    if (net->throat[t].q >= 0) {
+      count[net->throat[t].p]++;
+      count[net->throat[t].q]++;
+    }
+  PetscCall(PetscMalloc1(n + 1, &start));
+  start[0] = 0;
+  for (PetscInt i = 0; i < n; i++) start[i + 1] = start[i] + count[i];
+  PetscCall(PetscMalloc1(PetscMax(start[n], 1), &ent));
+  PetscCall(PetscArrayzero(count, n + 1));
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    if (th->q < 0) continue;
+    ent[start[th->p] + count[th->p]++] = (RowEntry){th->q, t, 0};
+    ent[start[th->q] + count[th->q]++] = (RowEntry){th->p, t, 1};
+  }
+  PetscCall(PetscMalloc1(n + 1, &ia));
+  PetscCall(PetscMalloc1(n + start[n], &ja));
+  PetscCall(PetscMalloc1(n, &net->diag_pos));
+  PetscCall(PetscMalloc1(2 * net->nthroat, &net->throat_pos));
+  PetscCall(PetscMalloc1(n, &net->cluster));
+  PetscCall(PetscMalloc1(n, &net->sealed));
+  for (PetscInt t = 0; t < 2 * net->nthroat; t++) net->throat_pos[t] = -1;
+  ia[0] = 0;
+  for (PetscInt i = 0; i < n; i++) {
+    RowEntry *r        = &ent[start[i]];
+    PetscInt  m        = start[i + 1] - start[i];
+    PetscBool diag_out = PETSC_FALSE;
+    qsort(r, (size_t)m, sizeof(*r), compare_entries);
+    for (PetscInt k = 0; k <= m; k++) {
+      if (!diag_out && (k == m || r[k].col > i)) {
+        net->diag_pos[i] = nnz;
+        ja[nnz++]        = i;
+        diag_out         = PETSC_TRUE;
+      }
+      if (k == m) break;
+      /* two throats between the same pair of pores share one entry */
+      if (!(k > 0 && r[k].col == r[k - 1].col)) ja[nnz++] = r[k].col;
+      net->throat_pos[2 * r[k].throat + r[k].end] = nnz - 1;
+    }
+    ia[i + 1] = nnz;
+  }
+  PetscCall(MatCreate(PETSC_COMM_SELF, &net->A));
+  PetscCall(MatSetSizes(net->A, n, n, n, n));
+  PetscCall(MatSetType(net->A, MATSEQAIJ));
+  PetscCall(MatSeqAIJSetPreallocationCSR(net->A, ia, ja, NULL));
+  PetscCall(MatSetOption(net->A, MAT_NEW_NONZERO_LOCATION_ERR, PETSC_TRUE));
+  PetscCall(MatSetOption(net->A, MAT_SYMMETRIC, PETSC_TRUE));
+  PetscCall(MatSetOption(net->A, MAT_SPD, PETSC_TRUE));
+  {
+    /* The in-place fill relies on PETSc storing exactly this CSR. */
+    const PetscInt *ai, *aj;
+    PetscInt        nr;
+    PetscBool       done;
+    PetscCall(MatGetRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ai, &aj, &done));
+    PetscCheck(done && nr == n && ai[n] == nnz, PETSC_COMM_SELF, PETSC_ERR_PLIB, "matrix storage differs from the built pattern");
+    for (PetscInt k = 0; k < nnz; k++) PetscCheck(aj[k] == ja[k], PETSC_COMM_SELF, PETSC_ERR_PLIB, "matrix storage differs from the built pattern");
+    PetscCall(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ai, &aj, &done));
+  }
+  net->nnz = nnz;
+  PetscCall(MatCreateVecs(net->A, &net->x, &net->rhs));
+  PetscCall(PetscFree(ia));
+  PetscCall(PetscFree(ja));
+  PetscCall(PetscFree(ent));
+  PetscCall(PetscFree(start));
+  PetscCall(PetscFree(count));
+  net->pc_age = PETSC_MAX_INT / 2; /* force a fresh preconditioner */
+  PetscFunctionReturn(0);
+}
+
+static PetscInt find_root(PetscInt *parent, PetscInt i)
+{
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i         = parent[i];
+  }
+  return i;
+}
+
+/* Marks pores of clusters (connected through open throats) that reach no
+ * open fixed-pressure boundary: sealed[i] = 1. Returns their number. */
+static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
+{
+  PetscInt *parent = net->cluster, count = 0;
+  for (PetscInt i = 0; i < net->npore; i++) {
+    parent[i] = i;
+    sealed[i] = 1;
+  }
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    if (th->q >= 0 && net->throat_cond[t] > 0) {
+      PetscInt a = find_root(parent, th->p), b = find_root(parent, th->q);
+      if (a != b) parent[a] = b;
+    }
+  }
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE && net->throat_cond[t] > 0) sealed[find_root(parent, th->p)] = 0;
+  }
+  for (PetscInt i = 0; i < net->npore; i++) {
+    sealed[i] = sealed[find_root(parent, i)];
+    count += sealed[i];
+  }
+  return count;
+}
+
+/* dt <= 0: steady (or incompressible) system. */
+static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
+{
+  PetscScalar    *a, *b;
+  PetscInt       *sealed       = net->sealed;
+  const PetscBool compressible = dt > 0 && PetscIsNormalReal(net->Kf) ? PETSC_TRUE : PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  PetscCall(MatSeqAIJGetArray(net->A, &a));
+  PetscCall(VecGetArray(net->rhs, &b));
+  PetscCall(PetscArrayzero(a, net->nnz));
+  PetscCall(PetscArrayzero(b, net->npore));
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    const double    g  = net->throat_cond[t];
+    if (g == 0) continue;
+    if (th->q >= 0) {
+      a[net->diag_pos[th->p]] += g;
+      a[net->diag_pos[th->q]] += g;
+      a[net->throat_pos[2 * t]] -= g;
+      a[net->throat_pos[2 * t + 1]] -= g;
+    } else if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) {
+      a[net->diag_pos[th->p]] += g;
+      b[th->p] += g * net->bc_pressure[-1 - th->q];
+    }
+  }
+  if (dt > 0 && net->have_volume_prev)
+    for (PetscInt i = 0; i < net->npore; i++) b[i] -= (net->pore_volume[i] - net->volume_prev[i]) / dt;
+  *nsealed = 0;
+  if (compressible) {
+    for (PetscInt i = 0; i < net->npore; i++) {
+      const double c = net->pore_volume[i] / (net->Kf * dt);
+      a[net->diag_pos[i]] += c;
+      b[i] += c * net->pressure[i];
+    }
+  } else {
+    /* A sealed incompressible cluster has no equation for its level: hold
+     * it (identity rows), unless it is being squeezed, which no pressure
+     * satisfies. No other row couples to it, so symmetry is kept. */
+    *nsealed = find_sealed_pores(net, sealed);
+    if (*nsealed) {
+      double squeeze = 0, vol = 0;
+      for (PetscInt i = 0; i < net->npore; i++)
+        if (sealed[i]) {
+          squeeze += b[i];
+          vol += net->pore_volume[i];
+        }
+      if (dt > 0 && PetscAbsReal(squeeze) * dt > 1e-12 * vol) {
+        PetscCall(MatSeqAIJRestoreArray(net->A, &a));
+        PetscCall(VecRestoreArray(net->rhs, &b));
+        SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP,
+                "%" PetscInt_FMT " pores of incompressible brine are sealed from every fixed-pressure side while their volume changes by %g m^3/s: "
+                "no pressure satisfies that; give a finite -porenet_bulk_modulus",
+                *nsealed, -squeeze);
+      }
+      for (PetscInt t = 0; t < net->nthroat; t++)
+        if (net->throat[t].q >= 0 && sealed[net->throat[t].p]) a[net->throat_pos[2 * t]] = a[net->throat_pos[2 * t + 1]] = 0;
+      for (PetscInt i = 0; i < net->npore; i++)
+        if (sealed[i]) {
+          a[net->diag_pos[i]] = 1;
+          b[i]                = net->pressure[i];
+        }
+    }
+  }
+  PetscCall(MatSeqAIJRestoreArray(net->A, &a));
+  PetscCall(VecRestoreArray(net->rhs, &b));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode solve(PnNetwork net, double dt)
+{
+  PetscInt           nsealed = 0, its;
+  KSPConvergedReason reason;
+  PetscBool          fresh;
+  PetscScalar       *x;
+
+  PetscFunctionBeginUser;
+  if (net->npore == 0) PetscFunctionReturn(0);
+  PetscCall(PetscLogEventBegin(PN_EVENT_ASSEMBLE, 0, 0, 0, 0));
+  PetscCall(assemble(net, dt, &nsealed));
+  PetscCall(PetscLogEventEnd(PN_EVENT_ASSEMBLE, 0, 0, 0, 0));
+  if (nsealed) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " pores sealed from every fixed-pressure side keep their pressure\n", nsealed));
+  PetscCall(PetscLogEventBegin(PN_EVENT_SOLVE, 0, 0, 0, 0));
+  fresh = net->pc_age >= net->pc_reuse_max ? PETSC_TRUE : PETSC_FALSE;
+  for (;;) {
+    PetscCall(KSPSetOperators(net->ksp, net->A, net->A));
+    PetscCall(KSPSetReusePreconditioner(net->ksp, fresh ? PETSC_FALSE : PETSC_TRUE));
+    PetscCall(VecGetArray(net->x, &x));
+    PetscCall(PetscArraycpy(x, net->pressure, net->npore));
+    PetscCall(VecRestoreArray(net->x, &x));
+    PetscCall(KSPSolve(net->ksp, net->rhs, net->x));
+    PetscCall(KSPGetConvergedReason(net->ksp, &reason));
+    PetscCall(KSPGetIterationNumber(net->ksp, &its));
+    /* A stale preconditioner is the likeliest cause of a failure: retry once
+     * with a fresh one before calling the solve diverged. */
+    if (reason < 0 && !fresh) {
+      fresh = PETSC_TRUE;
+      continue;
+    }
+    break;
+  }
+  PetscCall(KSPGetResidualNorm(net->ksp, &net->last_rnorm));
+  PetscCall(PetscLogEventEnd(PN_EVENT_SOLVE, 0, 0, 0, 0));
+  PetscCheck(reason > 0, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+             "pressure solve (%" PetscInt_FMT " pores) did not converge: %s after %" PetscInt_FMT " iterations, residual norm %g; "
+             "try other -ksp_type/-pc_type or check for NaN in the input",
+             net->npore, KSPConvergedReasons[reason], its, (double)net->last_rnorm);
+  net->last_iterations = its;
+  if (fresh) {
+    net->pc_age            = 0;
+    net->pc_iterations_ref = its;
+  } else if (its > 2 * net->pc_iterations_ref + 4) net->pc_age = net->pc_reuse_max; /* reuse no longer pays */
+  net->pc_age++;
+  PetscCall(VecGetArray(net->x, &x));
+  PetscCall(PetscArraycpy(net->pressure, x, net->npore));
+  PetscCall(VecRestoreArray(net->x, &x));
+  PetscCall(PetscArraycpy(net->volume_prev, net->pore_volume, net->npore));
+  net->have_volume_prev = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSolveSteady(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before solving");
+  PetscCall(solve(net, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSolveTransient(PnNetwork net, double dt)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before solving");
+  PetscCheck(dt > 0 && PetscIsNormalReal(dt), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "time step %g must be positive and finite", dt);
+  PetscCall(solve(net, dt));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetBoundaryInflow(PnNetwork net, PnSide side, double *inflow)
+{
+  double q = 0;
+
+  PetscFunctionBeginUser;
+  if (net->bc_type[side] == PN_BC_PRESSURE)
+    for (PetscInt t = 0; t < net->nthroat; t++)
+      if (net->throat[t].q == -1 - (PetscInt)side) q += net->throat_cond[t] * (net->bc_pressure[side] - net->pressure[net->throat[t].p]);
+  *inflow = q;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkComputeForces(PnNetwork net, double *f)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(PN_EVENT_FORCES, 0, 0, 0, 0));
+  PetscCall(PetscArrayzero(f, 2 * net->ngrain));
+  for (PetscInt p = 0; p < net->npore; p++) {
+    const double ph = net->pressure[p] * net->h;
+    for (PetscInt k = net->cell_ptr[p]; k < net->cell_ptr[p + 1]; k++) {
+      const PetscInt g = net->cell_grain[k];
+      f[2 * g] += ph * net->corner_force[2 * k];
+      f[2 * g + 1] += ph * net->corner_force[2 * k + 1];
+    }
+  }
+  PetscCall(PetscLogEventEnd(PN_EVENT_FORCES, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky)
+{
+  PnBCType     saved_type[PN_NSIDES];
+  double       saved_p[PN_NSIDES];
+  const double w = net->box[1] - net->box[0], hgt = net->box[3] - net->box[2];
+
+  PetscFunctionBeginUser;
+  PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before PnNetworkPermeability()");
+  PetscCheck(net->npore > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "the pack has no pores: no permeability");
+  PetscCall(PetscArraycpy(saved_type, net->bc_type, PN_NSIDES));
+  PetscCall(PetscArraycpy(saved_p, net->bc_pressure, PN_NSIDES));
+  for (int dir = 0; dir < 2; dir++) {
+    const PnSide in = dir ? PN_SIDE_YMIN : PN_SIDE_XMIN, out = dir ? PN_SIDE_YMAX : PN_SIDE_XMAX;
+    double       q;
+    for (int s = 0; s < PN_NSIDES; s++) PetscCall(PnNetworkSetBoundary(net, (PnSide)s, (s == (int)in || s == (int)out) ? PN_BC_PRESSURE : PN_BC_NOFLOW, s == (int)in ? 1.0 : 0.0));
+    PetscCall(PetscArrayzero(net->pressure, net->npore));
+    PetscCall(PnNetworkSolveSteady(net));
+    PetscCall(PnNetworkGetBoundaryInflow(net, in, &q));
+    /* Darcy over the box: Q = (k / mu) (h * width) * dp / length, dp = 1 Pa */
+    if (dir) *ky = q * net->mu * hgt / (net->h * w);
+    else *kx = q * net->mu * w / (net->h * hgt);
+  }
+  for (int s = 0; s < PN_NSIDES; s++) PetscCall(PnNetworkSetBoundary(net, (PnSide)s, saved_type[s], saved_p[s]));
+  PetscFunctionReturn(0);
+}
