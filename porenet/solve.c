@@ -181,13 +181,24 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
   if (dt > 0 && net->have_volume_prev)
     for (PetscInt i = 0; i < net->npore; i++) b[i] -= (net->pore_volume[i] - net->volume_prev[i]) / dt;
   *nsealed = 0;
-  if (compressible) {
+  if (compressible)
     for (PetscInt i = 0; i < net->npore; i++) {
       const double c = net->pore_volume[i] / (net->Kf * dt);
       a[net->diag_pos[i]] += c;
       b[i] += c * net->pressure[i];
     }
-  } else {
+  {
+    /* Conductances in SI are 1e-10 to 1e-25: scale to a unit diagonal so
+     * that absolute thresholds inside solvers (zero pivots of a direct
+     * factorisation, AMG strength) see O(1) numbers. */
+    double dmax = 0;
+    for (PetscInt i = 0; i < net->npore; i++) dmax = PetscMax(dmax, PetscRealPart(a[net->diag_pos[i]]));
+    if (dmax > 0) {
+      for (PetscInt k = 0; k < net->nnz; k++) a[k] /= dmax;
+      for (PetscInt i = 0; i < net->npore; i++) b[i] /= dmax;
+    }
+  }
+  if (!compressible) {
     /* A sealed incompressible cluster has no equation for its level: hold
      * it (identity rows), unless it is being squeezed, which no pressure
      * satisfies. No other row couples to it, so symmetry is kept. */

@@ -1,7 +1,5 @@
 # Unit tests (cmocka) and verification cases, one subdirectory per library.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/porenet/CMakeLists.txt)
-  add_subdirectory(porenet)
-endif()
+add_subdirectory(porenet)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pqs/CMakeLists.txt)
   add_subdirectory(pqs)
 endif()

@@ -1,0 +1,159 @@
+/* Triangulation, geometry and forces; degenerate and invalid input. */
+#include <math.h>
+
+#include "testutil.h"
+#include "../../porenet/porenet_impl.h"
+
+/* A square lattice is co-circular everywhere: every pore must be one whole
+ * square, with area s^2 - pi r^2. */
+static void square_lattice_cells(void **state)
+{
+  PnPack    pack;
+  PnNetwork net;
+  const double r = 1.0, gap = 0.25, s = 2 * r + gap;
+  (void)state;
+  OK(PnPackSquare(r, gap, 6, 7, &pack));
+  net = network_on(&pack);
+  OK(PnNetworkSetUp(net));
+  assert_int_equal(net->npore, 5 * 6);
+  for (PetscInt p = 0; p < net->npore; p++) {
+    assert_int_equal(net->cell_ptr[p + 1] - net->cell_ptr[p], 4);
+    assert_true(fabs(net->pore_area[p] - (s * s - M_PI * r * r)) < 1e-12 * s * s);
+  }
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
+/* Triangular lattice: all cells are equilateral triangles of area
+ * sqrt(3)/4 s^2 - pi r^2 / 2. */
+static void triangular_lattice_cells(void **state)
+{
+  PnPack    pack;
+  PnNetwork net;
+  const double r = 1.0, gap = 2.0 / 11, s = 2 * r + gap;
+  (void)state;
+  OK(PnPackTriangular(r, gap, 8, 9, &pack));
+  net = network_on(&pack);
+  OK(PnNetworkSetUp(net));
+  assert_true(net->npore > 0);
+  for (PetscInt p = 0; p < net->npore; p++) {
+    assert_int_equal(net->cell_ptr[p + 1] - net->cell_ptr[p], 3);
+    assert_true(fabs(net->pore_area[p] - (sqrt(3.0) / 4 * s * s - M_PI * r * r / 2)) < 1e-12 * s * s);
+  }
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
+/* Two overlapping unit disks in a pore: the half-lens inside the cell is
+ * added back once. Three disks, pairwise distance d < 2. */
+static void overlap_correction(void **state)
+{
+  const double d = 1.9, r = 1.0;
+  PnDisk       disk[3] = {{0, 0, r}, {d, 0, r}, {d / 2, d * sqrt(3.0) / 2, r}};
+  PnNetwork    net;
+  double       lens, area;
+  (void)state;
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, 3, disk));
+  OK(PnNetworkSetUp(net));
+  assert_int_equal(net->npore, 1);
+  lens = 2 * r * r * acos(d / (2 * r)) - 0.5 * d * sqrt(4 * r * r - d * d);
+  area = sqrt(3.0) / 4 * d * d - M_PI * r * r / 2 + 3 * lens / 2;
+  assert_true(fabs(net->pore_area[0] - area) < 1e-12);
+  OK(PnNetworkDestroy(&net));
+}
+
+/* Uniform pressure: the arcs around an interior grain close, so the net
+ * force is zero to round-off (relative to p h r). */
+static void uniform_pressure_zero_force(void **state)
+{
+  PnPack    pack;
+  PnNetwork net;
+  double   *f, *p, worst = 0, scale;
+  PetscBool *hull;
+  (void)state;
+  OK(PnPackRandom(3000, 0.5e-4, 1e-4, 0.78, 7, 0.02, &pack));
+  net = network_on(&pack);
+  OK(PnNetworkSetUp(net));
+  OK(PetscMalloc3(2 * pack.n, &f, net->npore, &p, pack.n, &hull));
+  for (PetscInt i = 0; i < net->npore; i++) p[i] = 1.0e5;
+  OK(PnNetworkSetPressures(net, p));
+  OK(PnNetworkComputeForces(net, f));
+  /* grains on a hull throat, and grains in no cell, are not interior */
+  for (PetscInt i = 0; i < pack.n; i++) hull[i] = PETSC_TRUE;
+  for (PetscInt k = 0; k < net->ncorner; k++) hull[net->cell_grain[k]] = PETSC_FALSE;
+  for (PetscInt t = 0; t < net->nthroat; t++)
+    if (net->throat[t].q < 0) hull[net->throat[t].a] = hull[net->throat[t].b] = PETSC_TRUE;
+  for (PetscInt i = 0; i < pack.n; i++)
+    if (!hull[i]) worst = PetscMax(worst, hypot(f[2 * i], f[2 * i + 1]));
+  scale = 1.0e5 * net->h * 1e-4;
+  print_message("uniform pressure: largest net force on an interior grain %.3g of p h r\n", worst / scale);
+  assert_true(worst < 1e-12 * scale);
+  OK(PetscFree3(f, p, hull));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
+/* A grain at the edge of one pore gets F = p h 2 r sin(theta/2) toward its
+ * centre; theta = 60 degrees in an equilateral cell. */
+static void single_pore_force(void **state)
+{
+  const double d = 2.5, r = 1.0, p = 3.0, h = 0.5;
+  PnDisk       disk[3] = {{0, 0, r}, {d, 0, r}, {d / 2, d * sqrt(3.0) / 2, r}};
+  PnNetwork    net;
+  double       f[6], press = p;
+  (void)state;
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, 3, disk));
+  OK(PnNetworkSetThickness(net, h));
+  OK(PnNetworkSetUp(net));
+  OK(PnNetworkSetPressures(net, &press));
+  OK(PnNetworkComputeForces(net, f));
+  /* grain 0: toward its centre, i.e. along -(cos 30, sin 30) */
+  assert_true(fabs(f[0] + p * h * 2 * r * sin(M_PI / 6) * cos(M_PI / 6)) < 1e-12);
+  assert_true(fabs(f[1] + p * h * 2 * r * sin(M_PI / 6) * sin(M_PI / 6)) < 1e-12);
+  OK(PnNetworkDestroy(&net));
+}
+
+static PetscErrorCode setup_disks(PetscInt n, const PnDisk *d)
+{
+  PnNetwork      net;
+  PetscErrorCode e;
+  PetscFunctionBeginUser;
+  PetscCall(PnNetworkCreate(&net));
+  e = PnNetworkSetDisks(net, n, d);
+  if (!e) e = PnNetworkSetUp(net);
+  PetscCall(PnNetworkDestroy(&net));
+  return e;
+}
+
+static void degenerate_input(void **state)
+{
+  PnDisk collinear[5] = {{0, 0, 1}, {2, 0, 1}, {4, 0, 1}, {6, 0, 1}, {8, 0, 1}};
+  PnDisk duplicate[4] = {{0, 0, 1}, {3, 0, 1}, {0, 3, 1}, {3, 0, 1}};
+  PnDisk one[1]       = {{0, 0, 1}};
+  PnDisk bad_r[3]     = {{0, 0, 1}, {3, 0, -1}, {0, 3, 1}};
+  PnDisk nan_r[3]     = {{0, 0, 1}, {3, 0, NAN}, {0, 3, 1}};
+  PnDisk nan_x[3]     = {{0, 0, 1}, {NAN, 0, 1}, {0, 3, 1}};
+  PnDisk touching[4]  = {{0, 0, 1}, {2, 0, 1}, {1, sqrt(3.0), 1}, {3, sqrt(3.0), 1}};
+  PnDisk cocircular[4] = {{0, 0, 1}, {3, 0, 1}, {3, 3, 1}, {0, 3, 1}};
+  (void)state;
+  FAILS(setup_disks(5, collinear));
+  FAILS(setup_disks(4, duplicate));
+  FAILS(setup_disks(1, one));
+  FAILS(setup_disks(0, one));
+  FAILS(setup_disks(3, bad_r));
+  FAILS(setup_disks(3, nan_r));
+  FAILS(setup_disks(3, nan_x));
+  OK(setup_disks(4, touching));
+  OK(setup_disks(4, cocircular));
+}
+
+int main(int argc, char **argv)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(square_lattice_cells), cmocka_unit_test(triangular_lattice_cells), cmocka_unit_test(overlap_correction),
+    cmocka_unit_test(uniform_pressure_zero_force), cmocka_unit_test(single_pore_force), cmocka_unit_test(degenerate_input),
+  };
+  return RUN(tests);
+}
