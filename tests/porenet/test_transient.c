@@ -1,0 +1,93 @@
+/* Transient flow in a column of pores against 1D diffusion:
+ * a square lattice of two rows gives a row of N square pores, pressure 1
+ * at the left face (box side at the first grain column), no flow elsewhere.
+ * Each pore i obeys (V/K) dp_i/dt = g (p_{i-1} - 2 p_i + p_{i+1}), a
+ * cell-centred discretisation of p_t = D p_xx with D = g s^2 K / V on
+ * [0, N s], p(0) = 1, p_x(N s) = 0:
+ *   p = 1 - sum_m (2/M) sin(M x / l) exp(-M^2 D t / l^2), M = (2m+1) pi / 2.
+ * Expected: first order in dt (backward Euler), second order in 1/N. */
+#include <math.h>
+
+#include "testutil.h"
+#include "../../porenet/porenet_impl.h"
+
+static double column_exact(double xi, double tau)
+{
+  double p = 1;
+  for (int m = 0; m < 200; m++) {
+    const double M = (2 * m + 1) * M_PI / 2;
+    p -= 2 / M * sin(M * xi) * exp(-M * M * tau);
+  }
+  return p;
+}
+
+/* Max error against the exact solution at tau = D t / l^2, and optionally
+ * the pressures. */
+static double column_error(PetscInt N, PetscInt steps, double tau, double *pout)
+{
+  const double r = 1e-4, gap = 2e-5, s = 2 * r + gap, K = 2.2e9;
+  PnPack       pack;
+  PnNetwork    net;
+  double       box[4], D, dt, err = 0, g = 0;
+  const double *p;
+  OK(PnPackSquare(r, gap, 2, N + 1, &pack));
+  box[0] = pack.disk[0].x;
+  box[1] = pack.disk[N].x;
+  box[2] = 0;
+  box[3] = pack.disk[pack.n - 1].y + r;
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
+  OK(PnNetworkSetBox(net, box));
+  OK(PnNetworkSetFromOptions(net));
+  OK(PnNetworkSetBoundary(net, PN_SIDE_XMIN, PN_BC_PRESSURE, 1.0));
+  OK(PnNetworkSetUp(net));
+  assert_int_equal(net->npore, N);
+  for (PetscInt t = 0; t < net->nthroat; t++)
+    if (net->throat[t].q >= 0) g = net->throat_cond[t];
+  D  = g * s * s * K / net->pore_volume[0];
+  dt = tau * PetscSqr(N * s) / D / steps;
+  for (PetscInt k = 0; k < steps; k++) OK(PnNetworkSolveTransient(net, dt));
+  OK(PnNetworkGetPressures(net, &p));
+  for (PetscInt i = 0; i < N; i++) {
+    const double xi = (net->pore_node[2 * i] - box[0]) / (N * s);
+    err             = PetscMax(err, fabs(p[i] - column_exact(xi, tau)));
+  }
+  if (pout) OK(PetscArraycpy(pout, p, N));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+  return err;
+}
+
+static void converges_in_column_length(void **state)
+{
+  double e[3];
+  (void)state;
+  for (int k = 0; k < 3; k++) e[k] = column_error(10 << k, 4000, 0.1, NULL);
+  print_message("column length N = 10, 20, 40: max error %.3g %.3g %.3g, observed order %.2f %.2f\n", e[0], e[1], e[2], log2(e[0] / e[1]),
+                log2(e[1] / e[2]));
+  /* second order, with the O(dt) part (~1e-5 here) well below */
+  assert_true(log2(e[0] / e[1]) > 1.8 && log2(e[1] / e[2]) > 1.8);
+  assert_true(e[2] < 1e-3);
+}
+
+static void converges_in_dt(void **state)
+{
+  const PetscInt N = 20, steps[4] = {25, 50, 100, 3200};
+  double         p[4][20], e[3];
+  (void)state;
+  for (int k = 0; k < 4; k++) column_error(N, steps[k], 0.1, p[k]);
+  for (int k = 0; k < 3; k++) {
+    e[k] = 0;
+    for (PetscInt i = 0; i < N; i++) e[k] = PetscMax(e[k], fabs(p[k][i] - p[3][i]));
+  }
+  print_message("dt halved twice: time error %.3g %.3g %.3g, observed order %.2f %.2f\n", e[0], e[1], e[2], log2(e[0] / e[1]), log2(e[1] / e[2]));
+  /* backward Euler: first order (the finest run as reference biases the
+   * ratio up by at most 1/32) */
+  assert_true(fabs(log2(e[0] / e[1]) - 1) < 0.15 && fabs(log2(e[1] / e[2]) - 1) < 0.15);
+}
+
+int main(int argc, char **argv)
+{
+  const struct CMUnitTest tests[] = {cmocka_unit_test(converges_in_column_length), cmocka_unit_test(converges_in_dt)};
+  return RUN(tests);
+}

@@ -1,0 +1,138 @@
+/* Update after grain motion: identities kept, rebuild when the cells no
+ * longer fit, state carried over; preconditioner reuse within tolerance. */
+#include <math.h>
+
+#include <gsl/gsl_rng.h>
+
+#include "testutil.h"
+#include "../../porenet/porenet_impl.h"
+
+static void jitter(const PnPack *pack, double amplitude, unsigned long seed, PnDisk *out)
+{
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, seed);
+  for (PetscInt i = 0; i < pack->n; i++) {
+    out[i] = pack->disk[i];
+    out[i].x += amplitude * (2 * gsl_rng_uniform(rng) - 1);
+    out[i].y += amplitude * (2 * gsl_rng_uniform(rng) - 1);
+  }
+  gsl_rng_free(rng);
+}
+
+/* A pore's pressure is set to a function of its grains; after a rebuild
+ * every pore reported as kept must still carry the value of its grains. */
+static double grain_signature(const PnNetwork net, PetscInt p)
+{
+  double s = 0; /* integer-valued, so exact in any summation order */
+  for (PetscInt k = net->cell_ptr[p]; k < net->cell_ptr[p + 1]; k++) s += PetscSqr((double)net->cell_grain[k] + 1);
+  return s;
+}
+
+static void keeps_identities(void **state)
+{
+  PnPack       pack;
+  PnNetwork    net;
+  PnDisk      *moved;
+  double      *p;
+  PnUpdateInfo info;
+  PetscInt     n0, matched = 0;
+  (void)state;
+  OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 17, 0.02, &pack));
+  OK(PetscMalloc1(pack.n, &moved));
+  net = network_on(&pack);
+  OK(PnNetworkSetUp(net));
+  n0 = net->npore;
+  /* tiny motion: same cells */
+  jitter(&pack, 1e-9, 1, moved);
+  OK(PnNetworkUpdate(net, moved, &info));
+  assert_false(info.rebuilt);
+  assert_int_equal(info.pores_kept, n0);
+  /* large motion: rebuild, most pores kept with their state */
+  OK(PetscMalloc1(net->npore, &p));
+  for (PetscInt i = 0; i < net->npore; i++) p[i] = grain_signature(net, i);
+  OK(PnNetworkSetPressures(net, p));
+  OK(PetscFree(p));
+  jitter(&pack, 2e-5, 2, moved);
+  for (PetscInt i = 0; i < pack.n; i++) {
+    moved[i].x = PetscMin(pack.box[1], PetscMax(pack.box[0], moved[i].x));
+    moved[i].y = PetscMin(pack.box[3], PetscMax(pack.box[2], moved[i].y));
+  }
+  OK(PnNetworkUpdate(net, moved, &info));
+  print_message("update after 0.2 r jitter: rebuilt %d, kept %d, new %d, gone %d (worst power test %.3g)\n", (int)info.rebuilt,
+                (int)info.pores_kept, (int)info.pores_new, (int)info.pores_gone, info.worst_power);
+  assert_true(info.rebuilt);
+  assert_int_equal(info.pores_kept + info.pores_new, net->npore);
+  assert_true(info.pores_kept > net->npore / 2 && info.pores_new > 0);
+  for (PetscInt i = 0; i < net->npore; i++)
+    if (net->pressure[i] == grain_signature(net, i)) matched++;
+  assert_true(matched >= info.pores_kept);
+  /* the rebuilt cells pass the test they were rebuilt for */
+  {
+    double worst;
+    OK(PnNetworkPowerTest(net, &worst));
+    assert_true(worst <= net->update_tol);
+  }
+  OK(PetscFree(moved));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
+/* Transient steps under slow compaction, with and without reusing the
+ * preconditioner: the answer obtained with a reused preconditioner must
+ * solve the system of the fresh run to the solver tolerance,
+ * ||A x_reuse - b|| <= rtol ||b|| (times 10 for the two runs' slightly
+ * different histories, which enter b). */
+static void preconditioner_reuse_within_tolerance(void **state)
+{
+  const double   rtol = 1e-10, dt = 1e-4;
+  const PetscInt steps = 8;
+  PnPack         pack;
+  PnNetwork      net[2];
+  PnDisk        *moved;
+  Vec            x, r;
+  double         rnorm, bnorm;
+  (void)state;
+  OK(PnPackRandom(3000, 5e-5, 1e-4, 0.75, 19, 0.02, &pack));
+  OK(PetscMalloc1(pack.n, &moved));
+  for (int k = 0; k < 2; k++) {
+    OK(PetscOptionsSetValue(NULL, "-porenet_pc_reuse", k ? "100" : "0"));
+    net[k] = network_on(&pack);
+    OK(PnNetworkSetBoundary(net[k], PN_SIDE_YMAX, PN_BC_PRESSURE, 0));
+    OK(PnNetworkSetUp(net[k]));
+  }
+  OK(PetscOptionsClearValue(NULL, "-porenet_pc_reuse"));
+  for (PetscInt s = 1; s <= steps; s++) {
+    const double squeeze = 1 - 1e-5 * s;
+    for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){pack.disk[i].x, pack.box[2] + (pack.disk[i].y - pack.box[2]) * squeeze, pack.disk[i].r};
+    for (int k = 0; k < 2; k++) {
+      OK(PnNetworkUpdate(net[k], moved, NULL));
+      OK(PnNetworkSolveTransient(net[k], dt));
+    }
+  }
+  assert_true(net[1]->pc_age > 1); /* it was reused */
+  OK(VecDuplicate(net[0]->x, &x));
+  OK(VecDuplicate(net[0]->x, &r));
+  {
+    PetscScalar *xa;
+    OK(VecGetArray(x, &xa));
+    OK(PetscArraycpy(xa, net[1]->pressure, net[1]->npore));
+    OK(VecRestoreArray(x, &xa));
+  }
+  OK(MatMult(net[0]->A, x, r));
+  OK(VecAXPY(r, -1.0, net[0]->rhs));
+  OK(VecNorm(r, NORM_2, &rnorm));
+  OK(VecNorm(net[0]->rhs, NORM_2, &bnorm));
+  print_message("pc reuse: reused-preconditioner answer in the fresh system: ||Ax - b|| / ||b|| = %.3g (rtol %.0e)\n", rnorm / bnorm, rtol);
+  assert_true(rnorm <= 10 * rtol * bnorm);
+  OK(VecDestroy(&x));
+  OK(VecDestroy(&r));
+  for (int k = 0; k < 2; k++) OK(PnNetworkDestroy(&net[k]));
+  OK(PetscFree(moved));
+  OK(PnPackFree(&pack));
+}
+
+int main(int argc, char **argv)
+{
+  const struct CMUnitTest tests[] = {cmocka_unit_test(keeps_identities), cmocka_unit_test(preconditioner_reuse_within_tolerance)};
+  return RUN(tests);
+}
