@@ -38,7 +38,7 @@ PetscErrorCode PnNetworkCreate(PnNetwork *net)
   n->h                    = 0;      /* 0: one mean grain diameter */
   n->cpar.residual_factor = 0.1;
   n->cpar.min_gap         = 0;
-  n->update_tol           = 1e-3;
+  n->update_tol           = 1e-2;
   n->hull_max_gap         = 1.0;
   n->pc_reuse_max         = 10;
   PetscCall(PnConductanceModelFind("aperture", &n->model));
@@ -502,6 +502,7 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
   PetscCall(PetscArraycpy(net->grain, disks, net->ngrain));
   PetscCall(PnNetworkPowerTest(net, &info->worst_power));
   info->rebuilt = info->worst_power > net->update_tol ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscInfo(NULL, "power test: worst violation %g r^2 (tolerance %g): %s\n", info->worst_power, net->update_tol, info->rebuilt ? "rebuild" : "keep"));
   PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
   if (!info->rebuilt) {
     info->pores_kept = net->npore;

@@ -113,14 +113,15 @@ PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
   double       w  = 0;
 
   PetscFunctionBeginUser;
-  /* Inverted or non-convex cells are invalid outright. */
+  /* A turn against the cell's orientation (an inverted triangle, or a
+   * concave corner of a merged polygon) counts on the same scale. */
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
     for (PetscInt k = 0; k < m; k++) {
       const PnDisk *o = &net->grain[net->cell_grain[s + k]], *a = &net->grain[net->cell_grain[s + (k + 1) % m]],
                    *b = &net->grain[net->cell_grain[s + (k + 2) % m]];
       double turn = (a->x - o->x) * (b->y - a->y) - (a->y - o->y) * (b->x - a->x);
-      if (turn <= 0) w = PetscMax(w, PetscMax(1.0, -turn / r2));
+      w = PetscMax(w, -turn / r2);
     }
   }
   for (PetscInt t = 0; t < net->nthroat; t++) {

@@ -1,0 +1,103 @@
+/* porenet per-coupling-step cost on random packs.
+ * For one pack: the from-scratch build, then -bench_steps coupling steps of
+ * (small random displacement -> update -> geometry -> assemble -> transient
+ * solve warm-started from the previous pressures -> forces), timed by the
+ * library's own PETSc log events. Prints one table row. */
+#include <sys/resource.h>
+
+#include <gsl/gsl_rng.h>
+
+#include "porenet.h"
+
+extern PetscLogEvent PN_EVENT_TRIANGULATE, PN_EVENT_UPDATE, PN_EVENT_GEOMETRY, PN_EVENT_ASSEMBLE, PN_EVENT_SOLVE, PN_EVENT_FORCES;
+
+static double event_seconds(PetscLogEvent e)
+{
+  PetscEventPerfInfo info;
+  if (PetscLogEventGetPerfInfo(0, e, &info)) return -1;
+  return info.time;
+}
+
+int main(int argc, char **argv)
+{
+  char           pack_path[PETSC_MAX_PATH_LEN] = "", label[64] = "iterative";
+  PetscInt       steps = 10, npore, nthroat, its_total = 0;
+  PnPack         pack;
+  PnNetwork      net;
+  PnDisk        *moved;
+  double        *f, jitter = 1e-4, t_build, t_update, t_geom, t_asm, t_solve, t_forces, t_step, dt = 1e-5;
+  PetscLogDouble mem, w0, w1;
+  gsl_rng       *rng;
+
+  PetscCall(PetscInitialize(&argc, &argv, NULL, "porenet coupling-step benchmark\n"));
+  PetscCall(PetscLogDefaultBegin());
+  PetscOptionsBegin(PETSC_COMM_SELF, NULL, "Benchmark", NULL);
+  PetscCall(PetscOptionsString("-bench_pack", "Pack file", NULL, pack_path, pack_path, sizeof(pack_path), NULL));
+  PetscCall(PetscOptionsInt("-bench_steps", "Coupling steps to time", NULL, steps, &steps, NULL));
+  PetscCall(PetscOptionsReal("-bench_jitter", "Random displacement per step, in mean radii", NULL, jitter, &jitter, NULL));
+  PetscCall(PetscOptionsString("-bench_label", "Solver label for the table", NULL, label, label, sizeof(label), NULL));
+  PetscOptionsEnd();
+  PetscCheck(pack_path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "give -bench_pack FILE");
+  PetscCall(PnPackRead(pack_path, &pack));
+  PetscCall(PnNetworkCreate(&net));
+  PetscCall(PnNetworkSetDisks(net, pack.n, pack.disk));
+  if (pack.has_box) PetscCall(PnNetworkSetBox(net, pack.box));
+  PetscCall(PnNetworkSetBoundary(net, PN_SIDE_YMAX, PN_BC_PRESSURE, 0));
+  PetscCall(PnNetworkSetBoundary(net, PN_SIDE_YMIN, PN_BC_PRESSURE, 1e4));
+  PetscCall(PnNetworkSetFromOptions(net));
+  PetscCall(PetscTime(&w0));
+  PetscCall(PnNetworkSetUp(net));
+  PetscCall(PnNetworkSolveSteady(net));
+  PetscCall(PetscTime(&w1));
+  t_build = w1 - w0;
+  PetscCall(PnNetworkGetSizes(net, &npore, &nthroat));
+  PetscCall(PetscMalloc2(pack.n, &moved, 2 * pack.n, &f));
+  {
+    double rmean = 0;
+    for (PetscInt i = 0; i < pack.n; i++) rmean += pack.disk[i].r / pack.n;
+    jitter *= rmean;
+  }
+  rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 1);
+  t_update = event_seconds(PN_EVENT_UPDATE);
+  t_geom   = event_seconds(PN_EVENT_GEOMETRY);
+  t_asm    = event_seconds(PN_EVENT_ASSEMBLE);
+  t_solve  = event_seconds(PN_EVENT_SOLVE);
+  t_forces = event_seconds(PN_EVENT_FORCES);
+  PetscCall(PetscTime(&w0));
+  for (PetscInt s = 0; s < steps; s++) {
+    PetscInt its;
+    for (PetscInt i = 0; i < pack.n; i++) {
+      moved[i] = pack.disk[i];
+      moved[i].x += jitter * (2 * gsl_rng_uniform(rng) - 1);
+      moved[i].y += jitter * (2 * gsl_rng_uniform(rng) - 1);
+    }
+    PetscCall(PnNetworkUpdate(net, moved, NULL));
+    PetscCall(PnNetworkSolveTransient(net, dt));
+    PetscCall(PnNetworkComputeForces(net, f));
+    PetscCall(PnNetworkGetSolveInfo(net, &its, NULL));
+    its_total += its;
+  }
+  PetscCall(PetscTime(&w1));
+  t_step   = (w1 - w0) / steps;
+  t_update = (event_seconds(PN_EVENT_UPDATE) - t_update) / steps;
+  t_geom   = (event_seconds(PN_EVENT_GEOMETRY) - t_geom) / steps;
+  t_asm    = (event_seconds(PN_EVENT_ASSEMBLE) - t_asm) / steps;
+  t_solve  = (event_seconds(PN_EVENT_SOLVE) - t_solve) / steps - t_asm; /* PnSolve contains PnAssemble */
+  t_forces = (event_seconds(PN_EVENT_FORCES) - t_forces) / steps;
+  {
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    mem = ru.ru_maxrss * 1024.0;
+  }
+  PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                        "| %9" PetscInt_FMT " | %9" PetscInt_FMT " | %-9s | %8.3f | %7.3f | %7.3f | %7.3f | %7.3f | %5.1f | %7.3f | %8.3f | %6.0f |\n",
+                        pack.n, npore, label, t_build, 1e6 * t_update / npore, 1e6 * t_geom / npore, 1e6 * t_asm / npore, 1e6 * t_solve / npore,
+                        (double)its_total / steps, 1e6 * t_forces / npore, 1e6 * t_step / npore, mem / 1048576.0));
+  gsl_rng_free(rng);
+  PetscCall(PetscFree2(moved, f));
+  PetscCall(PnNetworkDestroy(&net));
+  PetscCall(PnPackFree(&pack));
+  PetscCall(PetscFinalize());
+  return 0;
+}

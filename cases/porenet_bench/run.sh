@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# porenet per-coupling-step benchmark: random packs of 1e3 .. 1e6 disks,
+# three solver set-ups: CG + BoomerAMG (the default), CG preconditioned by
+# a CHOLMOD Cholesky factor reused over up to 10 steps (as YADE's PFV does),
+# and a fresh CHOLMOD factorisation every step. Packs are generated once into
+# cases/porenet_bench/packs/ (the 1e6 pack takes several minutes).
+#   cases/porenet_bench/run.sh [sizes...]      default: 1000 10000 100000 1000000
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/../.." && pwd)
+"$top/setup.sh" >/dev/null
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+bin=$top/build
+sizes=${*:-1000 10000 100000 1000000}
+mkdir -p "$here/packs"
+echo "time per pore per coupling step in microseconds (us/pore); build = triangulation + first steady solve (s); one core"
+echo "| disks | pores | solver | build s | update | geometry | assemble | solve | KSP its | forces | step total | max RSS MB |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+for n in $sizes; do
+  pack=$here/packs/random_$n.txt
+  [ -f "$pack" ] || "$bin/porenet/porenet" gen random -gen_n "$n" -gen_phi 0.75 -gen_seed 1 -gen_out "$pack" >/dev/null
+  "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cg+amg
+  "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cg+chol \
+    -pc_type cholesky -pc_factor_mat_solver_type cholmod
+  "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cholmod \
+    -ksp_type preonly -pc_type cholesky -pc_factor_mat_solver_type cholmod
+done
