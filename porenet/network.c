@@ -250,6 +250,7 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
 
   PetscFunctionBeginUser;
   PetscCall(PetscStrncpy(model, net->model->name, sizeof(model)));
+  PetscCall(PetscArraycpy(box, net->box, 4));
   PetscOptionsBegin(PETSC_COMM_SELF, NULL, "Pore network (porenet)", NULL);
   PetscCall(PetscOptionsReal("-porenet_thickness", "Out-of-plane thickness h (m); default one mean grain diameter", NULL, h, &h, &set));
   if (set) PetscCall(PnNetworkSetThickness(net, h));
@@ -295,26 +296,36 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
 /* The convex hull of a random pack bridges the dents of its boundary with
  * long, thin cells whose hull throats are wider than any throat inside a
  * pack; as slots they would carry more flow than the rest of the sample.
- * Peel such cells, layer by layer, so the boundary of the network follows
- * the grains. Returns the number of cells removed. */
+ * Peel such cells, layer by layer (a cell's other throats become hull
+ * throats when it goes), so the boundary of the network follows the grains.
+ * Returns the number of cells removed; the throats are left to rebuild. */
 static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
 {
   const double max_gap = net->hull_max_gap * 2 * net->r_mean;
   PetscBool   *drop;
-  PetscInt     np = 0, nc = 0;
+  PetscInt    *queue, nq = 0, np = 0, nc = 0;
 
   PetscFunctionBeginUser;
   *removed = 0;
   PetscCall(PetscCalloc1(net->npore + 1, &drop));
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnThroat *th = &net->throat[t];
+  PetscCall(PetscMalloc1(net->nthroat + 1, &queue));
+  for (PetscInt t = 0; t < net->nthroat; t++)
+    if (net->throat[t].q < 0) queue[nq++] = t;
+  while (nq > 0) {
+    const PnThroat *th = &net->throat[queue[--nq]];
     const PnDisk   *a = &net->grain[th->a], *b = &net->grain[th->b];
-    if (th->q < 0 && PetscSqrtReal(PetscSqr(a->x - b->x) + PetscSqr(a->y - b->y)) - a->r - b->r > max_gap && !drop[th->p]) {
-      drop[th->p] = PETSC_TRUE;
-      (*removed)++;
+    /* the live cell of a hull throat: p, or q once p has been peeled */
+    const PetscInt  p = drop[th->p] ? th->q : th->p;
+    if (p < 0 || drop[p] || PetscSqrtReal(PetscSqr(a->x - b->x) + PetscSqr(a->y - b->y)) - a->r - b->r <= max_gap) continue;
+    if (*removed + 1 >= net->npore) break; /* keep at least one cell */
+    drop[p] = PETSC_TRUE;
+    (*removed)++;
+    for (PetscInt c = net->cell_ptr[p]; c < net->cell_ptr[p + 1]; c++) {
+      const PetscInt t = net->corner_throat_next[c];
+      if (net->throat[t].q >= 0) queue[nq++] = t; /* now on the hull of the other cell */
     }
   }
-  if (*removed && *removed < net->npore) {
+  if (*removed) {
     for (PetscInt p = 0; p < net->npore; p++) {
       const PetscInt s = net->cell_ptr[p], e = net->cell_ptr[p + 1];
       if (drop[p]) continue;
@@ -325,7 +336,8 @@ static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
     net->npore        = np;
     PetscCall(PetscFree(net->throat));
     PetscCall(PetscFree(net->corner_throat_next));
-  } else *removed = 0; /* nothing to peel, or nothing would be left */
+  }
+  PetscCall(PetscFree(queue));
   PetscCall(PetscFree(drop));
   PetscFunctionReturn(0);
 }
@@ -340,10 +352,9 @@ static PetscErrorCode build_topology(PnNetwork net)
   PetscCall(PnNetworkFreeTopology(net));
   PetscCall(PetscLogEventBegin(PN_EVENT_TRIANGULATE, 0, 0, 0, 0));
   PetscCall(PnTriangulate(net->ngrain, net->grain, &net->npore, &net->cell_ptr, &net->cell_grain));
-  do {
-    PetscCall(PnNetworkBuildThroats(net));
-    PetscCall(peel_hull(net, &removed));
-  } while (removed);
+  PetscCall(PnNetworkBuildThroats(net));
+  PetscCall(peel_hull(net, &removed));
+  if (removed) PetscCall(PnNetworkBuildThroats(net));
   PetscCall(PetscLogEventEnd(PN_EVENT_TRIANGULATE, 0, 0, 0, 0));
   PetscCall(alloc_geometry(net));
   PetscCall(PetscLogEventBegin(PN_EVENT_GEOMETRY, 0, 0, 0, 0));

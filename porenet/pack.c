@@ -279,7 +279,55 @@ PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, un
   }
   PetscCall(PetscFree2(head, next));
   PetscCall(PetscInfo(NULL, "random pack: %" PetscInt_FMT " disks relaxed in %" PetscInt_FMT " sweeps\n", n, sweep));
+  PetscCall(PnPackSortSpatially(pack));
   PetscCheck(sweep < max_sweeps, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
              "random pack: overlaps did not relax below %g rmin in %d sweeps (phi %g too close to jamming?)", relax_tol, max_sweeps, phi);
+  PetscFunctionReturn(0);
+}
+
+static uint64_t spread_bits(uint64_t v)
+{
+  v &= 0xffffffffu;
+  v = (v | (v << 16)) & 0x0000ffff0000ffffULL;
+  v = (v | (v << 8)) & 0x00ff00ff00ff00ffULL;
+  v = (v | (v << 4)) & 0x0f0f0f0f0f0f0f0fULL;
+  v = (v | (v << 2)) & 0x3333333333333333ULL;
+  v = (v | (v << 1)) & 0x5555555555555555ULL;
+  return v;
+}
+
+uint64_t PnMortonKey(double x, double y, const double box[4])
+{
+  const double scale = 4294967295.0;
+  double       u = (x - box[0]) / (box[1] - box[0]), v = (y - box[2]) / (box[3] - box[2]);
+  u = PetscMin(1.0, PetscMax(0.0, u));
+  v = PetscMin(1.0, PetscMax(0.0, v));
+  return spread_bits((uint64_t)(u * scale)) | (spread_bits((uint64_t)(v * scale)) << 1);
+}
+
+typedef struct {
+  uint64_t key;
+  PnDisk   disk;
+} KeyedDisk;
+
+static int compare_keyed(const void *pa, const void *pb)
+{
+  const KeyedDisk *a = pa, *b = pb;
+  return (a->key > b->key) - (a->key < b->key);
+}
+
+PetscErrorCode PnPackSortSpatially(PnPack *pack)
+{
+  KeyedDisk *k;
+  double     box[4];
+
+  PetscFunctionBeginUser;
+  if (pack->n < 2) PetscFunctionReturn(0);
+  PetscCall(PnPackGetBox(pack, box));
+  PetscCall(PetscMalloc1(pack->n, &k));
+  for (PetscInt i = 0; i < pack->n; i++) k[i] = (KeyedDisk){PnMortonKey(pack->disk[i].x, pack->disk[i].y, box), pack->disk[i]};
+  qsort(k, (size_t)pack->n, sizeof(*k), compare_keyed);
+  for (PetscInt i = 0; i < pack->n; i++) pack->disk[i] = k[i].disk;
+  PetscCall(PetscFree(k));
   PetscFunctionReturn(0);
 }

@@ -8,6 +8,8 @@
 #ifndef PN_PACK_H
 #define PN_PACK_H
 
+#include <stdint.h>
+
 #include <petscsys.h>
 
 typedef struct {
@@ -37,5 +39,11 @@ PetscErrorCode PnPackSquare(double radius, double gap, PetscInt rows, PetscInt c
  * fraction is phi (1 - relax_tol / 2)^2 or more. */
 PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, unsigned long seed,
                             double relax_tol, PnPack *pack);
+
+/* Z-order (Morton) key of a point in a box: sorting by it keeps neighbours
+ * close in memory, which the pore network's loops and solvers rely on. */
+uint64_t       PnMortonKey(double x, double y, const double box[4]);
+/* Reorder the disks along the Z-order curve. */
+PetscErrorCode PnPackSortSpatially(PnPack *pack);
 
 #endif

@@ -1,20 +1,6 @@
 /* Throats from cells, bonds onto throats, and the validity test that
  * decides whether moved grains still fit the previous cells. */
-#include <stdlib.h>
-
 #include "porenet_impl.h"
-
-typedef struct {
-  PetscInt lo, hi, corner, pore;
-} EdgeKey;
-
-static int compare_edges(const void *pa, const void *pb)
-{
-  const EdgeKey *a = pa, *b = pb;
-  if (a->lo != b->lo) return a->lo < b->lo ? -1 : 1;
-  if (a->hi != b->hi) return a->hi < b->hi ? -1 : 1;
-  return 0;
-}
 
 static PetscInt find_bond(const PnNetwork net, PetscInt a, PetscInt b)
 {
@@ -35,50 +21,62 @@ static PnSide facing_side(double nx, double ny)
   return ny < 0 ? PN_SIDE_YMIN : PN_SIDE_YMAX;
 }
 
+/* Edges are matched through buckets keyed by their lower grain (a
+ * counting sort, O(n)); throats are numbered in cell order, so that a
+ * spatially ordered set of cells gives spatially ordered throats. */
 PetscErrorCode PnNetworkBuildThroats(PnNetwork net)
 {
-  EdgeKey *e;
-  PetscInt nt = 0;
+  PetscInt *start, *entry, *corner_pore, nt = 0;
 
   PetscFunctionBeginUser;
   net->ncorner = net->cell_ptr[net->npore];
-  PetscCall(PetscMalloc1(net->ncorner, &e));
+  PetscCall(PetscCalloc1(net->ngrain + 1, &start));
+  PetscCall(PetscMalloc2(net->ncorner + 1, &entry, net->ncorner + 1, &corner_pore));
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
     for (PetscInt k = 0; k < m; k++) {
-      PetscInt a = net->cell_grain[s + k], b = net->cell_grain[s + (k + 1) % m];
-      e[s + k]   = (EdgeKey){PetscMin(a, b), PetscMax(a, b), s + k, p};
+      corner_pore[s + k] = p;
+      start[PetscMin(net->cell_grain[s + k], net->cell_grain[s + (k + 1) % m]) + 1]++;
     }
   }
-  qsort(e, (size_t)net->ncorner, sizeof(*e), compare_edges);
-  PetscCall(PetscMalloc1(net->ncorner, &net->throat));
-  PetscCall(PetscMalloc1(net->ncorner, &net->corner_throat_next));
-  for (PetscInt k = 0; k < net->ncorner;) {
-    const EdgeKey *first = &e[k];
-    PetscInt       a     = net->cell_grain[first->corner];
-    PetscInt       pnext = net->cell_ptr[first->pore + 1], pstart = net->cell_ptr[first->pore];
-    PetscInt       b     = net->cell_grain[first->corner + 1 < pnext ? first->corner + 1 : pstart];
-    PnThroat      *t     = &net->throat[nt];
-    t->a = a;
-    t->b = b;
-    t->p = first->pore;
-    t->bond = find_bond(net, a, b);
-    net->corner_throat_next[first->corner] = nt;
-    if (k + 1 < net->ncorner && !compare_edges(&e[k], &e[k + 1])) {
-      PetscCheck(k + 2 >= net->ncorner || compare_edges(&e[k], &e[k + 2]), PETSC_COMM_SELF, PETSC_ERR_PLIB,
-                 "edge %" PetscInt_FMT "-%" PetscInt_FMT " is shared by more than two cells", a, b);
-      t->q = e[k + 1].pore;
-      net->corner_throat_next[e[k + 1].corner] = nt;
-      k += 2;
-    } else {
-      const PnDisk *ga = &net->grain[a], *gb = &net->grain[b];
-      t->q = -1 - (PetscInt)facing_side(gb->y - ga->y, -(gb->x - ga->x));
-      k += 1;
+  for (PetscInt g = 0; g < net->ngrain; g++) start[g + 1] += start[g];
+  for (PetscInt p = 0; p < net->npore; p++) {
+    const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
+    for (PetscInt k = 0; k < m; k++) entry[start[PetscMin(net->cell_grain[s + k], net->cell_grain[s + (k + 1) % m])]++] = s + k;
+  }
+  for (PetscInt g = net->ngrain; g > 0; g--) start[g] = start[g - 1]; /* back to bucket starts */
+  start[0] = 0;
+  PetscCall(PetscMalloc1(net->ncorner + 1, &net->throat));
+  PetscCall(PetscMalloc1(net->ncorner + 1, &net->corner_throat_next));
+  for (PetscInt c = 0; c < net->ncorner; c++) net->corner_throat_next[c] = -1;
+  for (PetscInt p = 0; p < net->npore; p++) {
+    const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
+    for (PetscInt k = 0; k < m; k++) {
+      const PetscInt a = net->cell_grain[s + k], b = net->cell_grain[s + (k + 1) % m], lo = PetscMin(a, b);
+      PnThroat      *t = &net->throat[nt];
+      PetscInt       twins = 0;
+      if (net->corner_throat_next[s + k] >= 0) continue;
+      *t                            = (PnThroat){a, b, p, 0, find_bond(net, a, b)};
+      net->corner_throat_next[s + k] = nt;
+      for (PetscInt e = start[lo]; e < start[lo + 1]; e++) {
+        const PetscInt c = entry[e], q = corner_pore[c], cs = net->cell_ptr[q], cm = net->cell_ptr[q + 1] - cs;
+        const PetscInt ca = net->cell_grain[c], cb = net->cell_grain[cs + (c - cs + 1) % cm];
+        if (c == s + k || PetscMax(ca, cb) != PetscMax(a, b)) continue;
+        twins++;
+        t->q                         = q;
+        net->corner_throat_next[c] = nt;
+      }
+      PetscCheck(twins <= 1, PETSC_COMM_SELF, PETSC_ERR_PLIB, "edge %" PetscInt_FMT "-%" PetscInt_FMT " is shared by more than two cells", a, b);
+      if (!twins) {
+        const PnDisk *ga = &net->grain[a], *gb = &net->grain[b];
+        t->q = -1 - (PetscInt)facing_side(gb->y - ga->y, -(gb->x - ga->x));
+      }
+      nt++;
     }
-    nt++;
   }
   net->nthroat = nt;
-  PetscCall(PetscFree(e));
+  PetscCall(PetscFree(start));
+  PetscCall(PetscFree2(entry, corner_pore));
   PetscFunctionReturn(0);
 }
 

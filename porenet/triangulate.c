@@ -62,6 +62,49 @@ static PetscErrorCode check_degenerate(PetscInt n, const PnDisk *d, double scale
   PetscFunctionReturn(0);
 }
 
+typedef struct {
+  uint64_t key;
+  PetscInt cell;
+} KeyedCell;
+
+static int compare_cells(const void *pa, const void *pb)
+{
+  const KeyedCell *a = pa, *b = pb;
+  return (a->key > b->key) - (a->key < b->key);
+}
+
+/* Qhull lists facets in no spatial order; renumber cells along the Z-order
+ * curve of their vertex means so that neighbours are near in memory. */
+static PetscErrorCode order_cells(const PnDisk *d, double xmin, double xmax, double ymin, double ymax, PetscInt ncell, PetscInt *ptr, PetscInt *grain)
+{
+  const double box[4] = {xmin, xmax, ymin, ymax};
+  KeyedCell   *k;
+  PetscInt    *ptr2, *grain2, nc = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(ncell + 1, &k));
+  for (PetscInt c = 0; c < ncell; c++) {
+    double x = 0, y = 0;
+    for (PetscInt j = ptr[c]; j < ptr[c + 1]; j++) {
+      x += d[grain[j]].x;
+      y += d[grain[j]].y;
+    }
+    k[c] = (KeyedCell){PnMortonKey(x / (ptr[c + 1] - ptr[c]), y / (ptr[c + 1] - ptr[c]), box), c};
+  }
+  qsort(k, (size_t)ncell, sizeof(*k), compare_cells);
+  PetscCall(PetscMalloc2(ncell + 1, &ptr2, ptr[ncell] + 1, &grain2));
+  for (PetscInt c = 0; c < ncell; c++) {
+    ptr2[c] = nc;
+    for (PetscInt j = ptr[k[c].cell]; j < ptr[k[c].cell + 1]; j++) grain2[nc++] = grain[j];
+  }
+  ptr2[ncell] = nc;
+  PetscCall(PetscArraycpy(ptr, ptr2, ncell + 1));
+  PetscCall(PetscArraycpy(grain, grain2, nc));
+  PetscCall(PetscFree2(ptr2, grain2));
+  PetscCall(PetscFree(k));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PnTriangulate(PetscInt n, const PnDisk *d, PetscInt *npore, PetscInt **cell_ptr, PetscInt **cell_grain)
 {
   qhT      qh_qh, *qh = &qh_qh;
@@ -172,5 +215,6 @@ PetscErrorCode PnTriangulate(PetscInt n, const PnDisk *d, PetscInt *npore, Petsc
   qh_freeqhull(qh, !qh_ALL);
   qh_memfreeshort(qh, &curlong, &totlong);
   PetscCall(PetscFree(pts));
+  PetscCall(order_cells(d, xmin, xmax, ymin, ymax, ncell, *cell_ptr, *cell_grain));
   PetscFunctionReturn(0);
 }

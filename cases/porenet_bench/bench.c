@@ -25,7 +25,7 @@ int main(int argc, char **argv)
   PnPack         pack;
   PnNetwork      net;
   PnDisk        *moved;
-  double        *f, jitter = 1e-4, t_build, t_update, t_geom, t_asm, t_solve, t_forces, t_step, dt = 1e-5;
+  double        *f, jitter = 1e-4, t_build, t_update, t_geom, t_asm, t_solve, t_forces, t_step, dt = 1e-6;
   PetscLogDouble mem, w0, w1;
   gsl_rng       *rng;
 
@@ -35,6 +35,7 @@ int main(int argc, char **argv)
   PetscCall(PetscOptionsString("-bench_pack", "Pack file", NULL, pack_path, pack_path, sizeof(pack_path), NULL));
   PetscCall(PetscOptionsInt("-bench_steps", "Coupling steps to time", NULL, steps, &steps, NULL));
   PetscCall(PetscOptionsReal("-bench_jitter", "Random displacement per step, in mean radii", NULL, jitter, &jitter, NULL));
+  PetscCall(PetscOptionsReal("-bench_dt", "Coupling interval (s): 10 DEM steps of 1e-7 s", NULL, dt, &dt, NULL));
   PetscCall(PetscOptionsString("-bench_label", "Solver label for the table", NULL, label, label, sizeof(label), NULL));
   PetscOptionsEnd();
   PetscCheck(pack_path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "give -bench_pack FILE");
@@ -83,7 +84,7 @@ int main(int argc, char **argv)
   t_update = (event_seconds(PN_EVENT_UPDATE) - t_update) / steps;
   t_geom   = (event_seconds(PN_EVENT_GEOMETRY) - t_geom) / steps;
   t_asm    = (event_seconds(PN_EVENT_ASSEMBLE) - t_asm) / steps;
-  t_solve  = (event_seconds(PN_EVENT_SOLVE) - t_solve) / steps - t_asm; /* PnSolve contains PnAssemble */
+  t_solve  = (event_seconds(PN_EVENT_SOLVE) - t_solve) / steps;
   t_forces = (event_seconds(PN_EVENT_FORCES) - t_forces) / steps;
   {
     struct rusage ru;
