@@ -10,3 +10,6 @@ endforeach()
 # key, exit status 1, never a crash.
 add_test(NAME porenet_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:porenet_exe>)
 set_tests_properties(porenet_bad_input PROPERTIES TIMEOUT 300)
+
+# HDF5 output and XDMF sidecar consistency (Debian's python3 with h5py).
+add_test(NAME porenet_output COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_output.py $<TARGET_FILE:porenet_exe>)
