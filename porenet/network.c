@@ -84,6 +84,7 @@ PetscErrorCode PnNetworkDestroy(PnNetwork *net)
   PetscCall(free_geometry(*net));
   PetscCall(PnNetworkFreeTopology(*net));
   PetscCall(PetscFree((*net)->pressure));
+  PetscCall(PetscFree((*net)->pore_origin));
   PetscCall(PetscFree((*net)->volume_prev));
   PetscCall(PetscFree((*net)->grain));
   PetscCall(PetscFree((*net)->bond));
@@ -285,10 +286,15 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
   PetscOptionsEnd();
   PetscCall(KSPSetFromOptions(net->ksp));
   {
-    /* a direct solve (-ksp_type preonly) cannot start from a guess */
+    /* A direct solve (-ksp_type preonly) cannot start from a guess, and
+     * with a stale factor it would return a wrong answer with nothing to
+     * notice it: never reuse its preconditioner. */
     PetscBool preonly;
     PetscCall(PetscObjectTypeCompare((PetscObject)net->ksp, KSPPREONLY, &preonly));
-    if (preonly) PetscCall(KSPSetInitialGuessNonzero(net->ksp, PETSC_FALSE));
+    if (preonly) {
+      PetscCall(KSPSetInitialGuessNonzero(net->ksp, PETSC_FALSE));
+      net->pc_reuse_max = 0;
+    }
   }
   PetscFunctionReturn(0);
 }
@@ -464,6 +470,8 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
     }
   }
   qsort(old_keys, (size_t)old_npore, sizeof(*old_keys), compare_pore_keys);
+  PetscCall(PetscFree(net->pore_origin));
+  PetscCall(PetscMalloc1(net->npore + 1, &net->pore_origin));
   info->pores_kept = info->pores_new = 0;
   for (PetscInt i = 0; i < net->npore; i++) {
     PoreKey  k, *hit;
@@ -474,6 +482,7 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
       p[i]            = old_p[hit->pore];
       v[i]            = old_v[hit->pore];
       used[hit->pore] = PETSC_TRUE;
+      net->pore_origin[i] = hit->pore;
       info->pores_kept++;
     } else {
       double sum = 0, w = 0;
@@ -486,6 +495,7 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
       }
       p[i] = w > 0 ? sum / w : 0;
       v[i] = net->pore_volume[i]; /* no history: no volume-change source */
+      net->pore_origin[i] = -1;
       info->pores_new++;
     }
   }
@@ -516,6 +526,7 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
   PetscCall(PetscInfo(NULL, "power test: worst violation %g r^2 (tolerance %g): %s\n", info->worst_power, net->update_tol, info->rebuilt ? "rebuild" : "keep"));
   PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
   if (!info->rebuilt) {
+    PetscCall(PetscFree(net->pore_origin)); /* identity */
     info->pores_kept = net->npore;
     info->pores_new = info->pores_gone = 0;
     PetscCall(PetscLogEventBegin(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
@@ -536,6 +547,13 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
     PetscCall(PetscFree(old_ptr));
     PetscCall(PetscFree(old_grain));
   }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetPoreOrigin(PnNetwork net, const PetscInt **origin)
+{
+  PetscFunctionBeginUser;
+  *origin = net->pore_origin;
   PetscFunctionReturn(0);
 }
 

@@ -60,6 +60,11 @@ PetscErrorCode PnNetworkSetUp(PnNetwork net);
  * keeping pore identities where the cells did not change. */
 PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo *info);
 
+/* After PnNetworkUpdate: for each pore its index before the update, or -1
+ * for a new pore, so callers can carry per-pore state of their own. NULL
+ * when the update kept every pore (the identity). */
+PetscErrorCode PnNetworkGetPoreOrigin(PnNetwork net, const PetscInt **origin);
+
 /* Steady flow. Pores in clusters sealed from every fixed-pressure side keep
  * their current pressure (their steady pressure is undetermined). */
 PetscErrorCode PnNetworkSolveSteady(PnNetwork net);

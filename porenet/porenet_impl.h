@@ -46,7 +46,8 @@ struct _p_PnNetwork {
   double  r_mean;
 
   /* state */
-  double *pressure, *volume_prev;
+  double   *pressure, *volume_prev;
+  PetscInt *pore_origin; /* previous index of each pore after a rebuild, -1 new; NULL: identity */
   PetscBool have_volume_prev;
 
   /* solver: fixed CSR pattern filled in place */

@@ -53,30 +53,34 @@ expect gen-kind "unknown pack kind 'hexagonal'" gen hexagonal -gen_out "$work/x.
 expect gen-no-out "gen_out" gen square
 
 # Two hundred randomly corrupted packs (fixed seed): a clean error or a
-# clean run, never a crash, a hang or an error without a message.
+# clean run, never a crash, a hang or an error without a message. Most of a
+# run is MPI start-up spent waiting, so eight run at once.
 "$porenet" gen random -gen_n 60 -gen_seed 3 -gen_out "$work/base.txt" >/dev/null || exit 1
 RANDOM=2026
 size=$(stat -c %s "$work/base.txt")
-crashes=0; errors=0; runs=0
+mkdir -p "$work/corrupt"
 for i in $(seq 1 200); do
-  f="$work/corrupt.txt"
+  f="$work/corrupt/$i.txt"
   cp "$work/base.txt" "$f"
   for k in $(seq 1 $((1 + RANDOM % 3))); do
     pos=$(( (RANDOM * 32768 + RANDOM) % size ))
     printf "\\x$(printf %02x $((RANDOM % 256)))" | dd of="$f" bs=1 seek=$pos conv=notrunc status=none
   done
   [ $((RANDOM % 5)) -eq 0 ] && truncate -s $(( (RANDOM * 32768 + RANDOM) % size )) "$f"
-  timeout 60 "$porenet" perm "$f" >"$work/out" 2>"$work/err"
-  rc=$?
-  case $rc in
-    0) runs=$((runs + 1)) ;;
-    1) if grep -q "porenet: error: " "$work/err"; then errors=$((errors + 1)); else
-         echo "FAIL corrupt $i: exit 1 without a message"; failures=$((failures + 1)); fi ;;
-    *) echo "FAIL corrupt $i: exit $rc: $(head -c 300 "$work/err")"; cp "$f" "/tmp/porenet_crash_$i.txt"
-       crashes=$((crashes + 1)); failures=$((failures + 1)) ;;
-  esac
 done
-echo "corrupted packs: $runs ran, $errors refused with a message, $crashes crashed"
+check_one() {
+  timeout 60 "$1" perm "$2" >"$2.out" 2>"$2.err"
+  local rc=$?
+  case $rc in
+    0) echo ran ;;
+    1) if grep -q "porenet: error: " "$2.err"; then echo refused; else echo "FAIL $2: exit 1 without a message"; fi ;;
+    *) echo "FAIL $2: exit $rc: $(head -c 300 "$2.err")" ;;
+  esac
+}
+export -f check_one
+ls "$work"/corrupt/*.txt | xargs -P 8 -n 1 bash -c 'check_one "$0" "$1"' "$porenet" >"$work/results"
+grep FAIL "$work/results" && failures=$((failures + $(grep -c FAIL "$work/results")))
+echo "corrupted packs: $(grep -c '^ran' "$work/results") ran, $(grep -c '^refused' "$work/results") refused with a message, $(grep -c FAIL "$work/results") failed"
 
 echo "bad input: $failures failure(s)"
 [ $failures -eq 0 ]

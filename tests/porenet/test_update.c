@@ -66,6 +66,18 @@ static void keeps_identities(void **state)
   for (PetscInt i = 0; i < net->npore; i++)
     if (net->pressure[i] == grain_signature(net, i)) matched++;
   assert_true(matched >= info.pores_kept);
+  {
+    const PetscInt *origin;
+    PetscInt        kept = 0;
+    OK(PnNetworkGetPoreOrigin(net, &origin));
+    assert_non_null(origin);
+    for (PetscInt i = 0; i < net->npore; i++)
+      if (origin[i] >= 0) {
+        assert_true(net->pressure[i] == grain_signature(net, i));
+        kept++;
+      }
+    assert_int_equal(kept, info.pores_kept);
+  }
   /* the rebuilt cells pass the test they were rebuilt for */
   {
     double worst;
