@@ -123,6 +123,11 @@ static PetscErrorCode run(const char *command, const char *arg)
   PetscBool is_perm, is_gen, is_demo, helped;
 
   PetscFunctionBeginUser;
+  {
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
+    PetscCheck(size == 1, PETSC_COMM_SELF, PETSC_ERR_SUP, "porenet runs on one MPI rank (it was started on %d); run it without mpirun", size);
+  }
   PetscCall(PetscStrcmp(command, "perm", &is_perm));
   PetscCall(PetscStrcmp(command, "gen", &is_gen));
   PetscCall(PetscStrcmp(command, "demo", &is_demo));
