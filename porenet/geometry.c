@@ -65,6 +65,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
       direction_from(net, net->corner_throat_next[s + k], g, &tnx, &tny);
       direction_from(net, net->corner_throat_next[s + (k + m - 1) % m], g, &tpx, &tpy);
       theta = PetscAtan2Real(tnx * tpy - tny * tpx, tnx * tpx + tny * tpy);
+      if (theta < 0) theta += 2 * PETSC_PI; /* a corner moved past straight stays continuous */
       sectors += 0.5 * c->r * c->r * theta;
       /* Pressure on the arc from direction t_next ccw to t_prev:
        * -p h r * integral of the outward normal = -p h r (tp_y - tn_y, tn_x - tp_x).

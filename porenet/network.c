@@ -348,6 +348,18 @@ static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode check_in_box(PnNetwork net, const PnDisk *disks)
+{
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < net->ngrain; i++) {
+    const PnDisk *d = &disks[i];
+    PetscCheck(d->x >= net->box[0] && d->x <= net->box[1] && d->y >= net->box[2] && d->y <= net->box[3], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+               "disk %" PetscInt_FMT " at (%g, %g) has its centre outside the box [%g, %g] x [%g, %g]", i, d->x, d->y, net->box[0], net->box[1], net->box[2],
+               net->box[3]);
+  }
+  PetscFunctionReturn(0);
+}
+
 /* Topology from scratch: cells, throats, geometry arrays and matrix. */
 static PetscErrorCode build_topology(PnNetwork net)
 {
@@ -385,13 +397,8 @@ PetscErrorCode PnNetworkSetUp(PnNetwork net)
     PnPack pack = {net->ngrain, net->grain, PETSC_FALSE, {0, 0, 0, 0}};
     PetscCall(PnPackGetBox(&pack, net->box));
   }
-  for (PetscInt i = 0; i < net->ngrain; i++) {
-    const PnDisk *d = &net->grain[i];
-    PetscCheck(d->x >= net->box[0] && d->x <= net->box[1] && d->y >= net->box[2] && d->y <= net->box[3], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
-               "disk %" PetscInt_FMT " at (%g, %g) has its centre outside the box [%g, %g] x [%g, %g]", i, d->x, d->y, net->box[0], net->box[1], net->box[2],
-               net->box[3]);
-    rsum += d->r;
-  }
+  PetscCall(check_in_box(net, net->grain));
+  for (PetscInt i = 0; i < net->ngrain; i++) rsum += net->grain[i].r;
   net->r_mean = rsum / net->ngrain;
   if (net->h <= 0) net->h = 2 * net->r_mean; /* one mean diameter */
   net->cpar.thickness = net->h;
@@ -519,6 +526,7 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
   if (!info) info = &dummy;
   PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before PnNetworkUpdate()");
   PetscCall(check_disks(net->ngrain, disks));
+  PetscCall(check_in_box(net, disks));
   PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
   PetscCall(PetscArraycpy(net->grain, disks, net->ngrain));
   PetscCall(PnNetworkPowerTest(net, &info->worst_power));

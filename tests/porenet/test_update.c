@@ -47,6 +47,10 @@ static void keeps_identities(void **state)
   OK(PnNetworkUpdate(net, moved, &info));
   assert_false(info.rebuilt);
   assert_int_equal(info.pores_kept, n0);
+  /* a grain leaving the box is an error that names it, and changes nothing */
+  moved[7].x = pack.box[1] + 1e-3;
+  FAILS(PnNetworkUpdate(net, moved, &info));
+  moved[7].x = pack.disk[7].x;
   /* large motion: rebuild, most pores kept with their state */
   OK(PetscMalloc1(net->npore, &p));
   for (PetscInt i = 0; i < net->npore; i++) p[i] = grain_signature(net, i);
