@@ -215,12 +215,30 @@ static void bond_gate(void **state)
   OK(PnNetworkDestroy(&net));
 }
 
+/* A solve that does not converge is an error, never a result. */
+static void diverged_solve_is_an_error(void **state)
+{
+  PnPack    pack;
+  PnNetwork net;
+  (void)state;
+  OK(PnPackRandom(500, 5e-5, 1e-4, 0.75, 23, 0.02, &pack));
+  OK(PetscOptionsSetValue(NULL, "-ksp_max_it", "1"));
+  net = network_on(&pack);
+  OK(PetscOptionsClearValue(NULL, "-ksp_max_it"));
+  OK(PnNetworkSetBoundary(net, PN_SIDE_XMIN, PN_BC_PRESSURE, 1.0));
+  OK(PnNetworkSetBoundary(net, PN_SIDE_XMAX, PN_BC_PRESSURE, 0.0));
+  OK(PnNetworkSetUp(net));
+  FAILS(PnNetworkSolveSteady(net));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
 int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(square_lattice_closed_form), cmocka_unit_test(permeability_scales_as_d2), cmocka_unit_test(rotation_swaps_kx_ky),
     cmocka_unit_test(steady_flow_conserves_mass), cmocka_unit_test(conductance_contrast_1e12), cmocka_unit_test(sealed_clusters),
-    cmocka_unit_test(bond_gate),
+    cmocka_unit_test(bond_gate), cmocka_unit_test(diverged_solve_is_an_error),
   };
   return RUN(tests);
 }
