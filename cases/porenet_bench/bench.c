@@ -2,7 +2,11 @@
  * For one pack: the from-scratch build, then -bench_steps coupling steps of
  * (small random displacement -> update -> geometry -> assemble -> transient
  * solve warm-started from the previous pressures -> forces), timed by the
- * library's own PETSc log events. Prints one table row. */
+ * library's own PETSc log events. Prints one table row.
+ * Two kinds of motion (-bench_motion): 'drift', every grain moving at its
+ * own constant random velocity, as DEM grains do over a few coupling steps,
+ * so the pressure field evolves smoothly; 'jitter', a fresh random
+ * displacement every step, the worst case for a warm start. */
 #include <sys/resource.h>
 
 #include <gsl/gsl_rng.h>
@@ -20,12 +24,13 @@ static double event_seconds(PetscLogEvent e)
 
 int main(int argc, char **argv)
 {
-  char           pack_path[PETSC_MAX_PATH_LEN] = "", label[64] = "iterative";
+  char           pack_path[PETSC_MAX_PATH_LEN] = "", label[64] = "iterative", motion[16] = "drift";
+  PetscBool      drift;
   PetscInt       steps = 10, npore, nthroat, its_total = 0;
   PnPack         pack;
   PnNetwork      net;
   PnDisk        *moved;
-  double        *f, jitter = 1e-4, t_build, t_update, t_geom, t_asm, t_solve, t_forces, t_step, dt = 1e-6;
+  double        *f, *velocity, jitter = 1e-4, t_build, t_update, t_geom, t_asm, t_solve, t_forces, t_step, dt = 1e-6;
   PetscLogDouble mem, w0, w1;
   gsl_rng       *rng;
 
@@ -34,11 +39,19 @@ int main(int argc, char **argv)
   PetscOptionsBegin(PETSC_COMM_SELF, NULL, "Benchmark", NULL);
   PetscCall(PetscOptionsString("-bench_pack", "Pack file", NULL, pack_path, pack_path, sizeof(pack_path), NULL));
   PetscCall(PetscOptionsInt("-bench_steps", "Coupling steps to time", NULL, steps, &steps, NULL));
-  PetscCall(PetscOptionsReal("-bench_jitter", "Random displacement per step, in mean radii", NULL, jitter, &jitter, NULL));
+  PetscCall(PetscOptionsReal("-bench_jitter", "Largest displacement of a grain per step, in mean radii", NULL, jitter, &jitter, NULL));
   PetscCall(PetscOptionsReal("-bench_dt", "Coupling interval (s): 10 DEM steps of 1e-7 s", NULL, dt, &dt, NULL));
   PetscCall(PetscOptionsString("-bench_label", "Solver label for the table", NULL, label, label, sizeof(label), NULL));
+  PetscCall(PetscOptionsString("-bench_motion", "drift (constant random velocities) or jitter (new random displacement each step)", NULL, motion, motion,
+                               sizeof(motion), NULL));
   PetscOptionsEnd();
   PetscCheck(pack_path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "give -bench_pack FILE");
+  PetscCall(PetscStrcmp(motion, "drift", &drift));
+  {
+    PetscBool jitter_motion;
+    PetscCall(PetscStrcmp(motion, "jitter", &jitter_motion));
+    PetscCheck(drift || jitter_motion, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "-bench_motion: expected drift or jitter, got %s", motion);
+  }
   PetscCall(PnPackRead(pack_path, &pack));
   PetscCall(PnNetworkCreate(&net));
   PetscCall(PnNetworkSetDisks(net, pack.n, pack.disk));
@@ -52,7 +65,7 @@ int main(int argc, char **argv)
   PetscCall(PetscTime(&w1));
   t_build = w1 - w0;
   PetscCall(PnNetworkGetSizes(net, &npore, &nthroat));
-  PetscCall(PetscMalloc2(pack.n, &moved, 2 * pack.n, &f));
+  PetscCall(PetscMalloc3(pack.n, &moved, 2 * pack.n, &f, 2 * pack.n, &velocity));
   {
     double rmean = 0;
     for (PetscInt i = 0; i < pack.n; i++) rmean += pack.disk[i].r / pack.n;
@@ -60,6 +73,7 @@ int main(int argc, char **argv)
   }
   rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 1);
+  for (PetscInt i = 0; i < 2 * pack.n; i++) velocity[i] = jitter * (2 * gsl_rng_uniform(rng) - 1);
   t_update = event_seconds(PN_EVENT_UPDATE);
   t_geom   = event_seconds(PN_EVENT_GEOMETRY);
   t_asm    = event_seconds(PN_EVENT_ASSEMBLE);
@@ -70,8 +84,13 @@ int main(int argc, char **argv)
     PetscInt its;
     for (PetscInt i = 0; i < pack.n; i++) {
       moved[i] = pack.disk[i];
-      moved[i].x += jitter * (2 * gsl_rng_uniform(rng) - 1);
-      moved[i].y += jitter * (2 * gsl_rng_uniform(rng) - 1);
+      if (drift) {
+        moved[i].x += (s + 1) * velocity[2 * i];
+        moved[i].y += (s + 1) * velocity[2 * i + 1];
+      } else {
+        moved[i].x += jitter * (2 * gsl_rng_uniform(rng) - 1);
+        moved[i].y += jitter * (2 * gsl_rng_uniform(rng) - 1);
+      }
     }
     PetscCall(PnNetworkUpdate(net, moved, NULL));
     PetscCall(PnNetworkSolveTransient(net, dt));
@@ -92,11 +111,11 @@ int main(int argc, char **argv)
     mem = ru.ru_maxrss * 1024.0;
   }
   PetscCall(PetscPrintf(PETSC_COMM_SELF,
-                        "| %9" PetscInt_FMT " | %9" PetscInt_FMT " | %-9s | %8.3f | %7.3f | %7.3f | %7.3f | %7.3f | %5.1f | %7.3f | %8.3f | %6.0f |\n",
-                        pack.n, npore, label, t_build, 1e6 * t_update / npore, 1e6 * t_geom / npore, 1e6 * t_asm / npore, 1e6 * t_solve / npore,
+                        "| %9" PetscInt_FMT " | %9" PetscInt_FMT " | %-6s | %-9s | %8.3f | %7.3f | %7.3f | %7.3f | %7.3f | %5.1f | %7.3f | %8.3f | %6.0f |\n",
+                        pack.n, npore, motion, label, t_build, 1e6 * t_update / npore, 1e6 * t_geom / npore, 1e6 * t_asm / npore, 1e6 * t_solve / npore,
                         (double)its_total / steps, 1e6 * t_forces / npore, 1e6 * t_step / npore, mem / 1048576.0));
   gsl_rng_free(rng);
-  PetscCall(PetscFree2(moved, f));
+  PetscCall(PetscFree3(moved, f, velocity));
   PetscCall(PnNetworkDestroy(&net));
   PetscCall(PnPackFree(&pack));
   PetscCall(PetscFinalize());

@@ -4,6 +4,9 @@
 # a CHOLMOD Cholesky factor reused over up to 10 steps (as YADE's PFV does),
 # and a fresh CHOLMOD factorisation every step. Packs are generated once into
 # cases/porenet_bench/packs/ (the 1e6 pack takes several minutes).
+# Grains drift at constant random velocities (up to 1e-4 mean radii per
+# step); pass -bench_motion jitter in BENCH_OPTIONS for a fresh random
+# displacement every step instead.
 #   cases/porenet_bench/run.sh [sizes...]      default: 1000 10000 100000 1000000
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -14,14 +17,14 @@ bin=$top/build
 sizes=${*:-1000 10000 100000 1000000}
 mkdir -p "$here/packs"
 echo "time per pore per coupling step in microseconds (us/pore); build = triangulation + first steady solve (s); one core"
-echo "| disks | pores | solver | build s | update | geometry | assemble | solve | KSP its | forces | step total | max RSS MB |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| disks | pores | motion | solver | build s | update | geometry | assemble | solve | KSP its | forces | step total | max RSS MB |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for n in $sizes; do
   pack=$here/packs/random_$n.txt
   [ -f "$pack" ] || "$bin/porenet/porenet" gen random -gen_n "$n" -gen_phi 0.75 -gen_seed 1 -gen_out "$pack" >/dev/null
-  "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cg+amg
-  "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cg+chol \
+  "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cg+amg ${BENCH_OPTIONS:-}
+  "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cg+chol ${BENCH_OPTIONS:-} \
     -pc_type cholesky -pc_factor_mat_solver_type cholmod
-  "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cholmod \
+  "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cholmod ${BENCH_OPTIONS:-} \
     -ksp_type preonly -pc_type cholesky -pc_factor_mat_solver_type cholmod
 done
