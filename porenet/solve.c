@@ -45,6 +45,9 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net)
 
   PetscFunctionBeginUser;
   PetscCall(PnNetworkFreeSolver(net));
+  /* a new topology may change the number of pores: the KSP must forget
+   * the old operator (KSPReset keeps its type and options) */
+  PetscCall(KSPReset(net->ksp));
   PetscCall(PetscCalloc1(n + 1, &count));
   for (PetscInt t = 0; t < net->nthroat; t++)
     if (net->throat[t].q >= 0) {

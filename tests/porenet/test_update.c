@@ -40,7 +40,9 @@ static void keeps_identities(void **state)
   OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 17, 0.02, &pack));
   OK(PetscMalloc1(pack.n, &moved));
   net = network_on(&pack);
+  OK(PnNetworkSetBoundary(net, PN_SIDE_XMIN, PN_BC_PRESSURE, 1.0));
   OK(PnNetworkSetUp(net));
+  OK(PnNetworkSolveSteady(net));
   n0 = net->npore;
   /* tiny motion: same cells */
   jitter(&pack, 1e-9, 1, moved);
@@ -82,6 +84,9 @@ static void keeps_identities(void **state)
       }
     assert_int_equal(kept, info.pores_kept);
   }
+  /* the solver follows a topology with another number of pores */
+  assert_int_not_equal(net->npore, n0);
+  OK(PnNetworkSolveTransient(net, 1e-6));
   /* the rebuilt cells pass the test they were rebuilt for */
   {
     double worst;
