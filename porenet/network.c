@@ -361,12 +361,24 @@ static PetscErrorCode check_in_box(PnNetwork net, const PnDisk *disks)
 }
 
 /* Topology from scratch: cells, throats, geometry arrays and matrix. */
+/* Geometry arrays, geometry and matrix pattern for the current cells. */
+static PetscErrorCode finish_topology(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  PetscCall(free_geometry(net));
+  PetscCall(alloc_geometry(net));
+  PetscCall(PetscLogEventBegin(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
+  PetscCall(PnNetworkComputeGeometry(net));
+  PetscCall(PetscLogEventEnd(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
+  PetscCall(PnNetworkBuildMatrixPattern(net));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode build_topology(PnNetwork net)
 {
   PetscInt removed;
 
   PetscFunctionBeginUser;
-  PetscCall(free_geometry(net));
   PetscCall(PnNetworkFreeTopology(net));
   PetscCall(PetscLogEventBegin(PN_EVENT_TRIANGULATE, 0, 0, 0, 0));
   PetscCall(PnTriangulate(net->ngrain, net->grain, &net->npore, &net->cell_ptr, &net->cell_grain));
@@ -374,11 +386,7 @@ static PetscErrorCode build_topology(PnNetwork net)
   PetscCall(peel_hull(net, &removed));
   if (removed) PetscCall(PnNetworkBuildThroats(net));
   PetscCall(PetscLogEventEnd(PN_EVENT_TRIANGULATE, 0, 0, 0, 0));
-  PetscCall(alloc_geometry(net));
-  PetscCall(PetscLogEventBegin(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
-  PetscCall(PnNetworkComputeGeometry(net));
-  PetscCall(PetscLogEventEnd(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
-  PetscCall(PnNetworkBuildMatrixPattern(net));
+  PetscCall(finish_topology(net));
   PetscFunctionReturn(0);
 }
 
@@ -531,8 +539,10 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
   PetscCall(PetscArraycpy(net->grain, disks, net->ngrain));
   PetscCall(PnNetworkPowerTest(net, &info->worst_power));
   info->rebuilt = info->worst_power > net->update_tol ? PETSC_TRUE : PETSC_FALSE;
-  PetscCall(PetscInfo(NULL, "power test: worst violation %g r^2 (tolerance %g): %s\n", info->worst_power, net->update_tol, info->rebuilt ? "rebuild" : "keep"));
+  PetscCall(PetscInfo(NULL, "power test: worst violation %g r^2 (tolerance %g): %s\n", info->worst_power, net->update_tol, info->rebuilt ? "repair" : "keep"));
   PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
+  info->flips          = 0;
+  info->retriangulated = PETSC_FALSE;
   if (!info->rebuilt) {
     PetscCall(PetscFree(net->pore_origin)); /* identity */
     info->pores_kept = net->npore;
@@ -541,19 +551,23 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
     PetscCall(PnNetworkComputeGeometry(net));
     PetscCall(PetscLogEventEnd(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
   } else {
+    /* Flips first (local, O(n)); retriangulate only if they cannot repair
+     * the cells. The previous cells are kept to carry state across. */
     PetscInt  old_npore = net->npore, *old_ptr, *old_grain;
     double   *old_p = net->pressure, *old_v = net->volume_prev;
-    /* keep the old cells alive across the rebuild */
-    old_ptr = net->cell_ptr;
-    old_grain = net->cell_grain;
-    net->cell_ptr = net->cell_grain = NULL;
-    net->pressure = net->volume_prev = NULL;
-    PetscCall(build_topology(net));
-    net->pressure    = old_p;
-    net->volume_prev = old_v;
+    PetscBool repaired;
+    PetscCall(PetscMalloc2(old_npore + 1, &old_ptr, net->ncorner + 1, &old_grain));
+    PetscCall(PetscArraycpy(old_ptr, net->cell_ptr, old_npore + 1));
+    PetscCall(PetscArraycpy(old_grain, net->cell_grain, net->ncorner));
+    PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
+    PetscCall(PnNetworkRepairByFlips(net, &repaired, &info->flips));
+    PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
+    info->retriangulated = repaired ? PETSC_FALSE : PETSC_TRUE;
+    PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " flips%s\n", info->flips, repaired ? "" : ", then retriangulated"));
+    if (repaired) PetscCall(finish_topology(net));
+    else PetscCall(build_topology(net));
     PetscCall(carry_state(net, old_npore, old_ptr, old_grain, old_p, old_v, info));
-    PetscCall(PetscFree(old_ptr));
-    PetscCall(PetscFree(old_grain));
+    PetscCall(PetscFree2(old_ptr, old_grain));
   }
   PetscFunctionReturn(0);
 }

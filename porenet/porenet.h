@@ -32,7 +32,9 @@ typedef struct {
 
 /* What PnNetworkUpdate did to the topology. */
 typedef struct {
-  PetscBool rebuilt;     /* the previous cells failed the validity test */
+  PetscBool rebuilt;        /* the previous cells failed the validity test */
+  PetscInt  flips;          /* edge flips that repaired them */
+  PetscBool retriangulated; /* flips could not: triangulated from scratch */
   PetscInt  pores_kept;  /* pores whose grains are unchanged (state kept) */
   PetscInt  pores_new;   /* pores created by the rebuild (state estimated) */
   PetscInt  pores_gone;  /* previous pores that no longer exist */

@@ -71,6 +71,8 @@ PetscErrorCode PnTriangulate(PetscInt n, const PnDisk *d, PetscInt *npore, Petsc
 PetscErrorCode PnNetworkBuildThroats(PnNetwork net);
 PetscErrorCode PnNetworkFreeTopology(PnNetwork net);
 PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst);
+PetscErrorCode PnNetworkPowerTestThroat(PnNetwork net, PetscInt t, double *violation);
+PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscInt *nflips);
 /* geometry.c */
 PetscErrorCode PnNetworkComputeGeometry(PnNetwork net);
 PetscErrorCode PnNetworkRefreshConductances(PnNetwork net);

@@ -105,40 +105,128 @@ static double power_excess(const PnDisk *a, const PnDisk *b, const PnDisk *c, co
   return (PetscSqr(dx - zx) + PetscSqr(dy - zy) - d->r * d->r) - (zx * zx + zy * zy - a->r * a->r);
 }
 
-PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
+static double orientation(const PnDisk *a, const PnDisk *b, const PnDisk *c)
 {
-  const double r2 = net->r_mean * net->r_mean;
-  double       w  = 0;
+  return (b->x - a->x) * (c->y - a->y) - (b->y - a->y) * (c->x - a->x);
+}
 
-  PetscFunctionBeginUser;
-  /* A turn against the cell's orientation (an inverted triangle, or a
-   * concave corner of a merged polygon) counts on the same scale. */
+/* Largest turn against a cell's orientation (an inverted triangle, or a
+ * concave corner of a merged polygon), / r_mean^2; 0 if every cell is
+ * convex. */
+static double worst_turn(const PnNetwork net)
+{
+  double w = 0;
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
-    for (PetscInt k = 0; k < m; k++) {
-      const PnDisk *o = &net->grain[net->cell_grain[s + k]], *a = &net->grain[net->cell_grain[s + (k + 1) % m]],
-                   *b = &net->grain[net->cell_grain[s + (k + 2) % m]];
-      double turn = (a->x - o->x) * (b->y - a->y) - (a->y - o->y) * (b->x - a->x);
-      w = PetscMax(w, -turn / r2);
-    }
+    for (PetscInt k = 0; k < m; k++)
+      w = PetscMax(w, -orientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + (k + 1) % m]],
+                                   &net->grain[net->cell_grain[s + (k + 2) % m]]));
   }
+  return w / (net->r_mean * net->r_mean);
+}
+
+/* Violation (/ r_mean^2, 0 if none) of the power test across throat t: the
+ * grains of q beyond the throat against the orthogonal circle of p. */
+PetscErrorCode PnNetworkPowerTestThroat(PnNetwork net, PetscInt t, double *violation)
+{
+  const PnThroat *th = &net->throat[t];
+  PetscInt        s, m, k, c;
+  double          w = 0;
+
+  PetscFunctionBeginUser;
+  *violation = 0;
+  if (th->q < 0) PetscFunctionReturn(0);
+  s = net->cell_ptr[th->p];
+  m = net->cell_ptr[th->p + 1] - s;
+  for (k = 0; k < m && net->cell_grain[s + k] != th->b; k++) {}
+  c = net->cell_grain[s + (k + 1) % m];
+  s = net->cell_ptr[th->q];
+  m = net->cell_ptr[th->q + 1] - s;
+  for (k = 0; k < m; k++) {
+    PetscInt g = net->cell_grain[s + k];
+    if (g == th->a || g == th->b) continue;
+    w = PetscMax(w, -power_excess(&net->grain[th->a], &net->grain[th->b], &net->grain[c], &net->grain[g]));
+  }
+  *violation = w / (net->r_mean * net->r_mean);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
+{
+  double w;
+
+  PetscFunctionBeginUser;
+  /* concave corners count on the same scale as power violations */
+  w = worst_turn(net);
   for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnThroat *th = &net->throat[t];
-    PetscInt        s, m, k, c;
-    if (th->q < 0) continue;
-    /* third grain of p: the one after b, going ccw around p */
-    s = net->cell_ptr[th->p];
-    m = net->cell_ptr[th->p + 1] - s;
-    for (k = 0; k < m && net->cell_grain[s + k] != th->b; k++) {}
-    c = net->cell_grain[s + (k + 1) % m];
-    s = net->cell_ptr[th->q];
-    m = net->cell_ptr[th->q + 1] - s;
-    for (k = 0; k < m; k++) {
-      PetscInt g = net->cell_grain[s + k];
-      if (g == th->a || g == th->b) continue;
-      w = PetscMax(w, -power_excess(&net->grain[th->a], &net->grain[th->b], &net->grain[c], &net->grain[g]) / r2);
-    }
+    double wt;
+    PetscCall(PnNetworkPowerTestThroat(net, t, &wt));
+    w = PetscMax(w, wt);
   }
   *worst = w;
+  PetscFunctionReturn(0);
+}
+
+/* Lawson flips for the local power test, in passes: each pass flips every
+ * violating throat between two triangles whose cells no other flip of the
+ * pass touches, then rebuilds the throats (O(n)). A violation on a polygon
+ * cell, an unflippable (non-convex) pair, or an inverted cell ends the
+ * repair unfinished, and the caller retriangulates from scratch. */
+PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscInt *nflips)
+{
+  const double r2 = net->r_mean * net->r_mean, tol = net->update_tol * r2;
+  PetscBool   *touched;
+  const int    max_passes = 32;
+
+  PetscFunctionBeginUser;
+  *repaired = PETSC_FALSE;
+  *nflips   = 0;
+  PetscCall(PetscMalloc1(net->npore + 1, &touched));
+  for (int pass = 0; pass < max_passes; pass++) {
+    PetscInt flips = 0, blocked = 0;
+    PetscCall(PetscArrayzero(touched, net->npore));
+    if (worst_turn(net) * r2 > tol) blocked++;
+    for (PetscInt t = 0; t < net->nthroat && !blocked; t++) {
+      const PnThroat *th = &net->throat[t];
+      PetscInt       *P, *Q, c = -1, d = -1;
+      if (th->q < 0) continue;
+      P = &net->cell_grain[net->cell_ptr[th->p]];
+      Q = &net->cell_grain[net->cell_ptr[th->q]];
+      /* P = (a, b, c) and Q = (b, a, d), both ccw */
+      if (net->cell_ptr[th->p + 1] - net->cell_ptr[th->p] == 3)
+        for (int k = 0; k < 3; k++)
+          if (P[k] == th->b) c = P[(k + 1) % 3];
+      if (net->cell_ptr[th->q + 1] - net->cell_ptr[th->q] == 3)
+        for (int k = 0; k < 3; k++)
+          if (Q[k] == th->a) d = Q[(k + 1) % 3];
+      if (c < 0 || d < 0) {
+        /* a polygon cell: only a violation needs handling */
+        double w = 0;
+        PetscCall(PnNetworkPowerTestThroat(net, t, &w));
+        if (w * r2 > tol) blocked++;
+        continue;
+      }
+      if (power_excess(&net->grain[th->a], &net->grain[th->b], &net->grain[c], &net->grain[d]) >= -tol) continue;
+      if (touched[th->p] || touched[th->q]) continue; /* next pass */
+      if (orientation(&net->grain[th->a], &net->grain[d], &net->grain[c]) <= 0 || orientation(&net->grain[d], &net->grain[th->b], &net->grain[c]) <= 0) {
+        blocked++;
+        continue;
+      }
+      P[0] = th->a; P[1] = d; P[2] = c;
+      Q[0] = d; Q[1] = th->b; Q[2] = c;
+      touched[th->p] = touched[th->q] = PETSC_TRUE;
+      flips++;
+    }
+    if (blocked) break;
+    if (!flips) {
+      *repaired = PETSC_TRUE;
+      break;
+    }
+    *nflips += flips;
+    PetscCall(PetscFree(net->throat));
+    PetscCall(PetscFree(net->corner_throat_next));
+    PetscCall(PnNetworkBuildThroats(net));
+  }
+  PetscCall(PetscFree(touched));
   PetscFunctionReturn(0);
 }

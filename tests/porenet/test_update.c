@@ -64,8 +64,9 @@ static void keeps_identities(void **state)
     moved[i].y = PetscMin(pack.box[3], PetscMax(pack.box[2], moved[i].y));
   }
   OK(PnNetworkUpdate(net, moved, &info));
-  print_message("update after 0.2 r jitter: rebuilt %d, kept %d, new %d, gone %d (worst power test %.3g)\n", (int)info.rebuilt,
-                (int)info.pores_kept, (int)info.pores_new, (int)info.pores_gone, info.worst_power);
+  print_message("update after 0.2 r jitter: rebuilt %d (%d flips, retriangulated %d), kept %d, new %d, gone %d (worst power test %.3g)\n",
+                (int)info.rebuilt, (int)info.flips, (int)info.retriangulated, (int)info.pores_kept, (int)info.pores_new, (int)info.pores_gone,
+                info.worst_power);
   assert_true(info.rebuilt);
   assert_int_equal(info.pores_kept + info.pores_new, net->npore);
   assert_true(info.pores_kept > net->npore / 2 && info.pores_new > 0);
@@ -152,8 +153,67 @@ static void preconditioner_reuse_within_tolerance(void **state)
   OK(PnPackFree(&pack));
 }
 
+/* Moderate motion is repaired by flips alone. With the tolerance at
+ * round-off the flipped cells must be those of a triangulation from scratch
+ * (inside; at the hull the old boundary is kept, so there they may
+ * differ). */
+static void flips_repair_moderate_motion(void **state)
+{
+  PnPack       pack;
+  PnNetwork    net, fresh;
+  PnDisk      *moved;
+  PnUpdateInfo info;
+  double       worst;
+  (void)state;
+  OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 29, 0.02, &pack));
+  OK(PetscMalloc1(pack.n, &moved));
+  OK(PetscOptionsSetValue(NULL, "-porenet_update_tol", "1e-12"));
+  net = network_on(&pack);
+  OK(PetscOptionsClearValue(NULL, "-porenet_update_tol"));
+  OK(PnNetworkSetUp(net));
+  jitter(&pack, 3e-6, 4, moved);
+  OK(PnNetworkUpdate(net, moved, &info));
+  print_message("update after 0.04 r jitter: %d flips, retriangulated %d, kept %d, new %d\n", (int)info.flips, (int)info.retriangulated,
+                (int)info.pores_kept, (int)info.pores_new);
+  assert_true(info.rebuilt && info.flips > 0 && !info.retriangulated);
+  OK(PnNetworkPowerTest(net, &worst));
+  assert_true(worst <= net->update_tol);
+  {
+    PnPack moved_pack = {pack.n, moved, PETSC_TRUE, {pack.box[0], pack.box[1], pack.box[2], pack.box[3]}};
+    PetscInt misses = 0, interior = 0;
+    fresh = network_on(&moved_pack);
+    OK(PnNetworkSetUp(fresh));
+    /* interior cells: every throat leads to another cell */
+    for (PetscInt p = 0; p < net->npore; p++) {
+      PetscBool inner = PETSC_TRUE, found = PETSC_FALSE;
+      for (PetscInt c = net->cell_ptr[p]; c < net->cell_ptr[p + 1]; c++)
+        if (net->throat[net->corner_throat_next[c]].q < 0) inner = PETSC_FALSE;
+      if (!inner) continue;
+      interior++;
+      for (PetscInt q = 0; q < fresh->npore && !found; q++) {
+        PetscBool same = fresh->cell_ptr[q + 1] - fresh->cell_ptr[q] == net->cell_ptr[p + 1] - net->cell_ptr[p] ? PETSC_TRUE : PETSC_FALSE;
+        for (PetscInt c = net->cell_ptr[p]; same && c < net->cell_ptr[p + 1]; c++) {
+          PetscBool has = PETSC_FALSE;
+          for (PetscInt e = fresh->cell_ptr[q]; e < fresh->cell_ptr[q + 1]; e++) has = has || fresh->cell_grain[e] == net->cell_grain[c];
+          same = has;
+        }
+        found = same;
+      }
+      if (!found) misses++;
+    }
+    print_message("flipped vs fresh: %d of %d interior cells differ; pores %d vs %d\n", (int)misses, (int)interior, (int)net->npore, (int)fresh->npore);
+    assert_int_equal(misses, 0);
+    OK(PnNetworkDestroy(&fresh));
+  }
+  OK(PnNetworkSolveSteady(net));
+  OK(PetscFree(moved));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
 int main(int argc, char **argv)
 {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(keeps_identities), cmocka_unit_test(preconditioner_reuse_within_tolerance)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(keeps_identities), cmocka_unit_test(flips_repair_moderate_motion),
+                                     cmocka_unit_test(preconditioner_reuse_within_tolerance)};
   return RUN(tests);
 }
