@@ -362,7 +362,7 @@ static PetscErrorCode check_in_box(PnNetwork net, const PnDisk *disks)
 
 /* Topology from scratch: cells, throats, geometry arrays and matrix. */
 /* Geometry arrays, geometry and matrix pattern for the current cells. */
-static PetscErrorCode finish_topology(PnNetwork net)
+static PetscErrorCode finish_topology(PnNetwork net, PetscBool keep_pc)
 {
   PetscFunctionBeginUser;
   PetscCall(free_geometry(net));
@@ -370,7 +370,7 @@ static PetscErrorCode finish_topology(PnNetwork net)
   PetscCall(PetscLogEventBegin(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
   PetscCall(PnNetworkComputeGeometry(net));
   PetscCall(PetscLogEventEnd(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
-  PetscCall(PnNetworkBuildMatrixPattern(net));
+  PetscCall(PnNetworkBuildMatrixPattern(net, keep_pc));
   PetscFunctionReturn(0);
 }
 
@@ -386,7 +386,7 @@ static PetscErrorCode build_topology(PnNetwork net)
   PetscCall(peel_hull(net, &removed));
   if (removed) PetscCall(PnNetworkBuildThroats(net));
   PetscCall(PetscLogEventEnd(PN_EVENT_TRIANGULATE, 0, 0, 0, 0));
-  PetscCall(finish_topology(net));
+  PetscCall(finish_topology(net, PETSC_FALSE));
   PetscFunctionReturn(0);
 }
 
@@ -564,7 +564,7 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
     PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
     info->retriangulated = repaired ? PETSC_FALSE : PETSC_TRUE;
     PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " flips%s\n", info->flips, repaired ? "" : ", then retriangulated"));
-    if (repaired) PetscCall(finish_topology(net));
+    if (repaired) PetscCall(finish_topology(net, PETSC_TRUE));
     else PetscCall(build_topology(net));
     PetscCall(carry_state(net, old_npore, old_ptr, old_grain, old_p, old_v, info));
     PetscCall(PetscFree2(old_ptr, old_grain));

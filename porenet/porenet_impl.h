@@ -51,7 +51,7 @@ struct _p_PnNetwork {
   PetscBool have_volume_prev;
 
   /* solver: fixed CSR pattern filled in place */
-  Mat       A;
+  Mat       A, P; /* P: the matrix the preconditioner was built from */
   Vec       x, rhs;
   KSP       ksp;
   PetscInt *diag_pos, *throat_pos; /* throat_pos: 2 per interior throat */
@@ -77,7 +77,7 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
 PetscErrorCode PnNetworkComputeGeometry(PnNetwork net);
 PetscErrorCode PnNetworkRefreshConductances(PnNetwork net);
 /* solve.c */
-PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net);
+PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc);
 PetscErrorCode PnNetworkFreeSolver(PnNetwork net);
 
 #endif

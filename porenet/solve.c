@@ -24,6 +24,7 @@ PetscErrorCode PnNetworkFreeSolver(PnNetwork net)
 {
   PetscFunctionBeginUser;
   PetscCall(MatDestroy(&net->A));
+  PetscCall(MatDestroy(&net->P));
   PetscCall(VecDestroy(&net->x));
   PetscCall(VecDestroy(&net->rhs));
   PetscCall(PetscFree(net->diag_pos));
@@ -35,8 +36,11 @@ PetscErrorCode PnNetworkFreeSolver(PnNetwork net)
 
 /* The pattern holds every interior throat, open or not: a closed throat
  * contributes an exact zero, so gating never changes the pattern and the
- * values can be refilled in place every step. */
-PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net)
+ * values can be refilled in place every step.
+ * keep_pc: the pores are the same (flips renumber nothing), so the current
+ * preconditioner, built from the previous matrix, stays a good one for the
+ * new pattern until its age or the iteration count says otherwise. */
+PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
 {
   const PetscInt n = net->npore;
   PetscInt      *ia, *ja, *count, nnz = 0;
@@ -44,10 +48,23 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net)
   PetscInt      *start;
 
   PetscFunctionBeginUser;
-  PetscCall(PnNetworkFreeSolver(net));
-  /* a new topology may change the number of pores: the KSP must forget
-   * the old operator (KSPReset keeps its type and options) */
-  PetscCall(KSPReset(net->ksp));
+  keep_pc = keep_pc && net->P && net->pc_age < net->pc_reuse_max ? PETSC_TRUE : PETSC_FALSE;
+  if (keep_pc) {
+    PetscInt m;
+    PetscCall(MatGetSize(net->P, &m, NULL));
+    if (m != n) keep_pc = PETSC_FALSE;
+  }
+  if (keep_pc) {
+    Mat P = net->P;
+    PetscCall(PetscObjectReference((PetscObject)P));
+    PetscCall(PnNetworkFreeSolver(net));
+    net->P = P;
+  } else {
+    PetscCall(PnNetworkFreeSolver(net));
+    /* another number of pores: the KSP must forget the old operator
+     * (KSPReset keeps its type and options) */
+    PetscCall(KSPReset(net->ksp));
+  }
   PetscCall(PetscCalloc1(n + 1, &count));
   for (PetscInt t = 0; t < net->nthroat; t++)
     if (net->throat[t].q >= 0) {
@@ -115,7 +132,7 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net)
   PetscCall(PetscFree(ent));
   PetscCall(PetscFree(start));
   PetscCall(PetscFree(count));
-  net->pc_age = PETSC_MAX_INT / 2; /* force a fresh preconditioner */
+  if (!keep_pc) net->pc_age = PETSC_MAX_INT / 2; /* force a fresh preconditioner */
   PetscFunctionReturn(0);
 }
 
@@ -251,7 +268,13 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   PetscCall(PetscLogEventBegin(PN_EVENT_SOLVE, 0, 0, 0, 0));
   fresh = net->pc_age >= net->pc_reuse_max ? PETSC_TRUE : PETSC_FALSE;
   for (;;) {
-    PetscCall(KSPSetOperators(net->ksp, net->A, net->A));
+    if (fresh) {
+      /* the preconditioner is built from the matrix being solved */
+      PetscCall(PetscObjectReference((PetscObject)net->A));
+      PetscCall(MatDestroy(&net->P));
+      net->P = net->A;
+    }
+    PetscCall(KSPSetOperators(net->ksp, net->A, net->P));
     PetscCall(KSPSetReusePreconditioner(net->ksp, fresh ? PETSC_FALSE : PETSC_TRUE));
     PetscCall(VecGetArray(net->x, &x));
     PetscCall(PetscArraycpy(x, net->pressure, net->npore));

@@ -170,7 +170,9 @@ static void flips_repair_moderate_motion(void **state)
   OK(PetscOptionsSetValue(NULL, "-porenet_update_tol", "1e-12"));
   net = network_on(&pack);
   OK(PetscOptionsClearValue(NULL, "-porenet_update_tol"));
+  OK(PnNetworkSetBoundary(net, PN_SIDE_YMIN, PN_BC_PRESSURE, 1.0));
   OK(PnNetworkSetUp(net));
+  OK(PnNetworkSolveTransient(net, 1e-6));
   jitter(&pack, 3e-6, 4, moved);
   OK(PnNetworkUpdate(net, moved, &info));
   print_message("update after 0.04 r jitter: %d flips, retriangulated %d, kept %d, new %d\n", (int)info.flips, (int)info.retriangulated,
@@ -205,7 +207,25 @@ static void flips_repair_moderate_motion(void **state)
     assert_int_equal(misses, 0);
     OK(PnNetworkDestroy(&fresh));
   }
-  OK(PnNetworkSolveSteady(net));
+  /* the preconditioner of the matrix before the flips serves the new one,
+   * and the answer still meets the solver tolerance on the new system */
+  OK(PnNetworkSolveTransient(net, 1e-6));
+  assert_true(net->P != net->A);
+  {
+    Vec          r;
+    PetscScalar *x;
+    double       rnorm, bnorm;
+    OK(VecDuplicate(net->x, &r));
+    OK(VecGetArray(net->x, &x));
+    OK(PetscArraycpy(x, net->pressure, net->npore));
+    OK(VecRestoreArray(net->x, &x));
+    OK(MatMult(net->A, net->x, r));
+    OK(VecAXPY(r, -1.0, net->rhs));
+    OK(VecNorm(r, NORM_2, &rnorm));
+    OK(VecNorm(net->rhs, NORM_2, &bnorm));
+    assert_true(rnorm <= 1e-10 * bnorm * (1 + 1e-6));
+    OK(VecDestroy(&r));
+  }
   OK(PetscFree(moved));
   OK(PnNetworkDestroy(&net));
   OK(PnPackFree(&pack));
