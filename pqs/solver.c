@@ -333,6 +333,11 @@ static PetscBool MayFlip(PqsSolver s, PetscInt k, double newval)
  * 1.5 cells from every solid. Closer in, cells switch between held by the
  * mask and free in a bounded cycle of a fraction of a cell; their drift
  * shows in the saturation test instead. */
+static PetscBool Trapped(PqsSolver s, PetscInt k)
+{
+  return (PetscBool)(s->trap_w[k] || s->trap_nw[k]);
+}
+
 static PetscBool Free(PqsSolver s, PetscInt k)
 {
   const PetscInt sy = s->g.nx + 2 * PQS_GHOST;
@@ -340,10 +345,11 @@ static PetscBool Free(PqsSolver s, PetscInt k)
   const PetscBool n = (PetscBool)(p[0] < 0);
   const PetscInt  i = k % sy - PQS_GHOST, j = k / sy - PQS_GHOST;
   if (!(s->psi[k] < -1.5 * s->g.dx)) return PETSC_FALSE;
-  /* sign changes against ghost cells do not count: at the outlet after
-   * percolation the NW leaves the box there and no meniscus stands */
-  return (PetscBool)((i + 1 < s->g.nx && n != (p[1] < 0)) || (i > 0 && n != (p[-1] < 0)) || (j + 1 < s->g.ny && n != (p[sy] < 0)) ||
-                     (j > 0 && n != (p[-sy] < 0)));
+  /* sign changes against ghost cells do not count (at the outlet after
+   * percolation the NW leaves the box there and no meniscus stands), nor
+   * against trapped cells (that interface is held by the trapping) */
+  return (PetscBool)((i + 1 < s->g.nx && n != (p[1] < 0) && !Trapped(s, k + 1)) || (i > 0 && n != (p[-1] < 0) && !Trapped(s, k - 1)) ||
+                     (j + 1 < s->g.ny && n != (p[sy] < 0) && !Trapped(s, k + sy)) || (j > 0 && n != (p[-sy] < 0) && !Trapped(s, k - sy)));
 }
 
 static PetscErrorCode Reinitialise(PqsSolver s)

@@ -1,0 +1,36 @@
+# pqs verification. Plain `ctest` runs the default set (a few minutes on
+# two cores); the grid-convergence study is registered only with
+# -DPQS_LONG_TESTS=ON.
+option(PQS_LONG_TESTS "register the slow pqs grid-convergence tests" OFF)
+
+add_executable(test_pqs_kernels test_kernels.c)
+target_link_libraries(test_pqs_kernels PRIVATE pqslib PkgConfig::CMOCKA)
+add_test(NAME pqs_kernels COMMAND test_pqs_kernels)
+
+add_executable(test_pqs_solver test_solver.c)
+target_link_libraries(test_pqs_solver PRIVATE pqslib PkgConfig::CMOCKA)
+add_test(NAME pqs_trapping COMMAND test_pqs_solver)
+
+set(PQS_EXE $<TARGET_FILE:pqs>)
+set(CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check.sh)
+
+# Critical curvature of a two-disk throat: 2/g for any radii (DESIGN 7).
+foreach(case "0.2;1;1;20" "0.3;1;1;20" "0.5;1;1;20" "0.1;1;1;40" "0.3;1;0.5;40")
+  list(GET case 0 gap)
+  list(GET case 1 r1)
+  list(GET case 2 r2)
+  list(GET case 3 cpr)
+  add_test(NAME pqs_throat_g${gap}_r${r1}_${r2} COMMAND sh ${CHECK} throat ${PQS_EXE} ${gap} ${r1} ${r2} ${cpr})
+endforeach()
+add_test(NAME pqs_meniscus_arc COMMAND sh ${CHECK} arc ${PQS_EXE})
+add_test(NAME pqs_underresolved_warns COMMAND sh ${CHECK} underresolved ${PQS_EXE})
+add_test(NAME pqs_touching_grains COMMAND sh ${CHECK} touching ${PQS_EXE})
+add_test(NAME pqs_bad_pack COMMAND sh ${CHECK} badpack ${PQS_EXE})
+add_test(NAME pqs_disk_outside_box COMMAND sh ${CHECK} outside ${PQS_EXE})
+add_test(NAME pqs_grid_too_coarse COMMAND sh ${CHECK} coarse ${PQS_EXE})
+add_test(NAME pqs_unknown_option COMMAND sh ${CHECK} unknown ${PQS_EXE})
+add_test(NAME pqs_help COMMAND sh ${CHECK} help ${PQS_EXE})
+if(PQS_LONG_TESTS)
+  add_test(NAME pqs_throat_convergence COMMAND sh ${CHECK} convergence ${PQS_EXE})
+  set_tests_properties(pqs_throat_convergence PROPERTIES LABELS long)
+endif()

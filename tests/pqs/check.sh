@@ -1,0 +1,125 @@
+#!/bin/sh
+# Executable-level checks of pqs: check.sh CASE PQS [args]. Each case
+# writes its inputs to a fresh directory and checks the exit status, the
+# last line or the error message. Tolerances are stated with their reason.
+set -u
+what=$1; pqs=$2; shift 2
+dir=$(mktemp -d "${TMPDIR:-/tmp}/pqs_check.XXXXXX")
+trap 'rm -rf "$dir"' EXIT
+cd "$dir" || exit 1
+
+fail() { echo "FAIL: $*"; exit 1; }
+
+# expect_error REGEX ARGS...: non-zero exit, one-line message matching
+# REGEX on stderr, no PETSc traceback, no crash (signal exit > 128).
+expect_error() {
+  re=$1; shift
+  "$pqs" "$@" > out.txt 2> err.txt
+  rc=$?
+  cat err.txt
+  [ $rc -ne 0 ] || fail "exit status 0 for bad input"
+  [ $rc -lt 128 ] || fail "killed by a signal (rc $rc)"
+  grep -q -- "$re" err.txt || fail "message does not match '$re'"
+  ! grep -q "Caught signal\|-------" err.txt || fail "traceback instead of a message"
+  echo "ok: $(head -1 err.txt)"
+}
+
+# two disks of radii r1 (below) and r2 (above) with surface gap g, centres
+# on x = 0, box two radii wide so the side walls are far from the throat
+twodisk() {
+  awk -v g="$1" -v a="$2" -v b="$3" 'BEGIN {
+    w = (a > b ? a : b) * 1.2; y1 = -(a + g / 2); y2 = b + g / 2;
+    printf "box %.17g %.17g %.17g %.17g\n", -w, w, y1 - a * 0.35, y2 + b * 0.35;
+    printf "0 %.17g %.17g\n0 %.17g %.17g\n", y1, a, y2, b }' > pack.txt
+}
+
+case $what in
+throat)
+  # percolation curvature vs 2/g: the step refinement brackets it to
+  # -pqs_c_tol 1e-3 relative; the issue's target is 1% of 2/g
+  g=$1; r1=$2; r2=$3; cpr=$4
+  twodisk "$g" "$r1" "$r2"
+  exact=$(awk -v g="$g" 'BEGIN { print 2 / g }')
+  "$pqs" -pqs_pack pack.txt -pqs_cells_per_radius "$cpr" -pqs_c_start $(awk -v e="$exact" 'BEGIN { print 0.8 * e }') \
+    -pqs_c_step $(awk -v e="$exact" 'BEGIN { print 0.05 * e }') -pqs_c_max $(awk -v e="$exact" 'BEGIN { print 1.2 * e }') -pqs_out o > out.txt 2> err.txt \
+    || { cat out.txt err.txt; fail "pqs failed"; }
+  last=$(tail -1 out.txt)
+  c=${last#percolation_curvature=}
+  grep -q "NOT CONVERGED" out.txt && { cat out.txt; fail "a step did not converge"; }
+  awk -v c="$c" -v e="$exact" 'BEGIN { err = (c - e) / e; printf "critical curvature %s, 2/g %g, relative error %+.2e\n", c, e, err; exit !(err < 0.01 && err > -0.01) }' \
+    || fail "critical curvature not within 1% of 2/g"
+  ;;
+arc)
+  # below critical the meniscus is an arc of radius 1/C tangent to both
+  # disks: its apex lies at x = -sqrt((1 + 1/C)^2 - 1.15^2) + 1/C. Check
+  # the NW front on the axis against it within one cell (the front is read
+  # from the saturation of the first row of cells... simply: Sw must match
+  # the area on the inlet side of that arc within the cell-count error)
+  twodisk 0.3 1 1
+  "$pqs" -pqs_pack pack.txt -pqs_cells_per_radius 20 -pqs_c_start 4 -pqs_c_step 1 -pqs_c_max 4 -pqs_out o > out.txt 2>&1 || fail "pqs failed"
+  grep -q "NOT CONVERGED" out.txt && fail "not converged"
+  python3 - o/pqs.csv <<'PY' || fail "meniscus area differs from the circular arc"
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+sw = float(rows[-1]["sw"])
+# exact pore-area fractions by fine quadrature of the same box
+R = 0.25; xc = -math.sqrt((1 + R) ** 2 - 1.15 ** 2)
+n = 1200; X0, X1, Y0, Y1 = -1.2, 1.2, -1.5, 1.5
+h = (X1 - X0) / n; pore = nw = 0
+for i in range(n):
+    x = X0 + (i + .5) * h
+    for j in range(int((Y1 - Y0) / h)):
+        y = Y0 + (j + .5) * h
+        if math.hypot(x, y + 1.15) < 1 or math.hypot(x, y - 1.15) < 1: continue
+        pore += 1
+        # NW: inlet side of the tangent ball (left of its centre, or inside it)
+        if x < xc or math.hypot(x - xc, y) < R: nw += 1
+sw_exact = 1 - nw / pore
+print("Sw level set %.4f, arc %.4f" % (sw, sw_exact))
+sys.exit(0 if abs(sw - sw_exact) < 0.01 else 1)
+PY
+  ;;
+underresolved)
+  twodisk 0.08 1 1
+  "$pqs" -pqs_pack pack.txt -pqs_dx 0.05 -pqs_c_start 10 -pqs_c_max 10 -pqs_out o > out.txt 2> err.txt || fail "pqs failed"
+  cat err.txt
+  grep -q "under-resolved" err.txt || fail "no under-resolution warning"
+  ;;
+touching)
+  # touching disks seal the throat: no percolation up to C = 8 (1/C = 6 cells)
+  twodisk 0 1 1
+  "$pqs" -pqs_pack pack.txt -pqs_cells_per_radius 20 -pqs_c_start 2 -pqs_c_step 2 -pqs_c_max 8 -pqs_out o > out.txt 2>&1 || { cat out.txt; fail "pqs failed"; }
+  tail -1 out.txt
+  [ "$(tail -1 out.txt)" = "percolation_curvature=none" ] || fail "NW passed touching grains"
+  ;;
+badpack)
+  printf '0 0 1\n1 2\n' > pack.txt
+  expect_error "pack.txt:2: expected three numbers" -pqs_pack pack.txt
+  ;;
+outside)
+  printf '0 0 1\n10 10 1\n' > pack.txt
+  expect_error "lies entirely outside the box" -pqs_pack pack.txt -pqs_box -2,2,-2,2
+  ;;
+coarse)
+  printf '0 0 1\n3 0 0.05\n' > pack.txt
+  expect_error "too coarse for disk 2" -pqs_pack pack.txt -pqs_dx 0.05
+  ;;
+unknown)
+  printf '0 0 1\n' > pack.txt
+  expect_error "unknown option -pqs_c_strat" -pqs_pack pack.txt -pqs_c_strat 3
+  ;;
+help)
+  "$pqs" -help > out.txt 2>&1 || fail "-help failed"
+  for k in pqs_pack pqs_box pqs_dx pqs_cells_per_radius pqs_inlet pqs_outlet pqs_c_start pqs_c_step pqs_c_max pqs_ckin pqs_tol pqs_out; do
+    grep -q -- "-$k" out.txt || fail "-help does not list -$k"
+  done
+  echo "ok: -help lists every option"
+  ;;
+convergence)
+  # error of the critical curvature vs dx for gap 0.3 (2/g = 6.667)
+  for cpr in 10 20 40 80; do
+    sh "$0" throat "$pqs" 0.3 1 1 $cpr | tail -1
+  done
+  ;;
+*) fail "unknown case $what" ;;
+esac

@@ -1,0 +1,121 @@
+/* Trapping: a NW blob cut off from the inlet and a wetting pocket cut off
+ * from the outlet keep their cells while the rest relaxes at a curvature
+ * that would make a free blob grow and a free pocket drain. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+
+#include "pqs.h"
+
+static PqsSolver make(void)
+{
+  PnPack    pack;
+  PqsParams p;
+  PqsSolver s;
+  PnDisk    d[2] = {{0, -1.15, 1}, {0, 1.15, 1}};
+  double    box[4] = {-1.2, 1.2, -1.5, 1.5};
+  pack.n           = 2;
+  pack.disk        = d;
+  pack.has_box     = PETSC_FALSE;
+  PqsParamsDefault(&p);
+  assert_int_equal(PqsSolverCreate(&pack, box, 0.05, PQS_LEFT, PQS_RIGHT, &p, 5, &s), 0);
+  return s;
+}
+
+/* phi: sign * (distance to the circle of radius 0.3 at (0.8, 0)). */
+static void impose(PqsSolver s, double sign)
+{
+  const PqsGrid *g;
+  const double  *psi;
+  double        *phi;
+  PqsSolverGetGrid(s, &g);
+  PqsSolverGetFields(s, NULL, &psi);
+  PqsSolverGetPhi(s, &phi);
+  for (PetscInt j = 0; j < g->ny; j++)
+    for (PetscInt i = 0; i < g->nx; i++) {
+      const PetscInt k = PqsIdx(g, i, j);
+      const double   x = g->x0 + (i + 0.5) * g->dx, y = g->y0 + (j + 0.5) * g->dx;
+      phi[k]           = fmax(sign * (hypot(x - 0.8, y) - 0.3), psi[k]);
+    }
+}
+
+/* cells of the given phase right of x = 0.3 (beyond the throat) */
+static PetscInt count(PqsSolver s, PetscBool nw)
+{
+  const PqsGrid *g;
+  const double  *phi, *psi;
+  PetscInt       n = 0;
+  PqsSolverGetGrid(s, &g);
+  PqsSolverGetFields(s, &phi, &psi);
+  for (PetscInt j = 0; j < g->ny; j++)
+    for (PetscInt i = 0; i < g->nx; i++) {
+      const PetscInt k = PqsIdx(g, i, j);
+      if (g->x0 + (i + 0.5) * g->dx > 0.3 && psi[k] < 0 && (phi[k] < 0) == nw) n++;
+    }
+  return n;
+}
+
+static void test_trapped_nw_blob(void **state)
+{
+  PqsSolver   s = make();
+  PqsStepInfo info = {0};
+  PetscInt    before;
+  (void)state;
+  impose(s, 1);
+  before = count(s, PETSC_TRUE);
+  assert_true(before > 100);
+  assert_int_equal(PqsSolverUpdateTrapping(s), 0);
+  assert_int_equal(PqsSolverRelax(s, 5, &info), 0);
+  assert_true(info.converged);
+  assert_int_equal(count(s, PETSC_TRUE), before);
+  PqsSolverDestroy(&s);
+}
+
+static void test_trapped_wetting_pocket(void **state)
+{
+  PqsSolver   s = make();
+  PqsStepInfo info = {0};
+  PetscInt    before;
+  (void)state;
+  impose(s, -1);
+  before = count(s, PETSC_FALSE);
+  assert_true(before > 100);
+  assert_int_equal(PqsSolverUpdateTrapping(s), 0);
+  assert_int_equal(PqsSolverRelax(s, 5, &info), 0);
+  print_message("pocket: %d cells before, %d after, residual %g after %d steps\n", (int)before, (int)count(s, PETSC_FALSE), info.residual, (int)info.iterations);
+  assert_int_equal(count(s, PETSC_FALSE), before);
+  assert_true(info.converged);
+  PqsSolverDestroy(&s);
+}
+
+/* Control: without trapping the same blob is not held (it grows at C = 5,
+ * above its own curvature 1/0.3), so the tests above are not vacuous. */
+static void test_free_blob_grows(void **state)
+{
+  PqsSolver   s = make();
+  PqsStepInfo info = {0};
+  PetscInt    before;
+  (void)state;
+  impose(s, 1);
+  before = count(s, PETSC_TRUE);
+  assert_int_equal(PqsSolverRelax(s, 5, &info), 0);
+  assert_true(count(s, PETSC_TRUE) > before);
+  PqsSolverDestroy(&s);
+}
+
+int main(int argc, char **argv)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(test_trapped_nw_blob),
+    cmocka_unit_test(test_trapped_wetting_pocket),
+    cmocka_unit_test(test_free_blob_grows),
+  };
+  int rc;
+  if (PetscInitialize(&argc, &argv, NULL, NULL)) return 1;
+  rc = cmocka_run_group_tests(tests, NULL, NULL);
+  if (PetscFinalize()) return 1;
+  return rc;
+}
