@@ -108,8 +108,14 @@ static PetscErrorCode permeability(PnPack *pack, const char *source, const char 
   PetscCall(PnNetworkGetSolveInfo(net, &its, NULL));
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "steady solves: 2 in %.3f s (%" PetscInt_FMT " KSP iterations in the last)\n", t1, its));
   if (h5out && h5out[0]) {
+    /* the file shows the y-flow field: unit drop from ymin to ymax */
+    PetscCall(PnNetworkSetBoundary(net, PN_SIDE_XMIN, PN_BC_NOFLOW, 0));
+    PetscCall(PnNetworkSetBoundary(net, PN_SIDE_XMAX, PN_BC_NOFLOW, 0));
+    PetscCall(PnNetworkSetBoundary(net, PN_SIDE_YMIN, PN_BC_PRESSURE, 1.0));
+    PetscCall(PnNetworkSetBoundary(net, PN_SIDE_YMAX, PN_BC_PRESSURE, 0.0));
+    PetscCall(PnNetworkSolveSteady(net));
     PetscCall(PnNetworkWriteHDF5(net, h5out));
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "wrote %s (open the .xmf beside it in ParaView); pressures are those of the y-flow solve\n", h5out));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "wrote %s (open the .xmf beside it in ParaView); pressures: unit drop across y\n", h5out));
   }
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "kx=%.10g ky=%.10g\n", kx, ky));
   PetscCall(PnNetworkDestroy(&net));

@@ -41,11 +41,13 @@ PetscErrorCode PnNetworkCreate(PnNetwork *net)
   n->update_tol           = 1e-2;
   n->hull_max_gap         = 1.0;
   n->pc_reuse_max         = 10;
+  n->true_residual_check  = PETSC_TRUE;
   PetscCall(PnConductanceModelFind("aperture", &n->model));
   PetscCall(KSPCreate(PETSC_COMM_SELF, &n->ksp));
   PetscCall(KSPSetType(n->ksp, KSPCG));
   PetscCall(KSPSetNormType(n->ksp, KSP_NORM_UNPRECONDITIONED));
-  PetscCall(KSPSetTolerances(n->ksp, 1e-10, 1e-300, PETSC_DEFAULT, 10000));
+  /* no divergence test: a warm start after a rebuild can be far off */
+  PetscCall(KSPSetTolerances(n->ksp, 1e-10, 1e-300, PETSC_MAX_REAL, 10000));
   PetscCall(KSPSetInitialGuessNonzero(n->ksp, PETSC_TRUE));
   {
     PC pc;
@@ -169,17 +171,18 @@ PetscErrorCode PnNetworkSetBonds(PnNetwork net, PetscInt n, const PnBond *bonds)
     s[i].input = i;
   }
   qsort(s, (size_t)n, sizeof(*s), compare_bonds);
+  for (PetscInt i = 1; i < n; i++)
+    if (!compare_bonds(&s[i], &s[i - 1])) {
+      PetscInt a = s[i].bond.a, b = s[i].bond.b;
+      PetscCall(PetscFree(s));
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "grains %" PetscInt_FMT " and %" PetscInt_FMT " are bonded twice", a, b);
+    }
   PetscCall(PetscFree(net->bond));
   PetscCall(PetscFree(net->bond_slot));
   PetscCall(PetscMalloc1(n + 1, &net->bond));
   PetscCall(PetscMalloc1(n + 1, &net->bond_slot));
   for (PetscInt i = 0; i < n; i++) {
-    if (i > 0 && !compare_bonds(&s[i], &s[i - 1])) {
-      PetscInt a = s[i].bond.a, b = s[i].bond.b;
-      PetscCall(PetscFree(s));
-      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "grains %" PetscInt_FMT " and %" PetscInt_FMT " are bonded twice", a, b);
-    }
-    net->bond[i]                = s[i].bond;
+    net->bond[i]               = s[i].bond;
     net->bond_slot[s[i].input] = i;
   }
   net->nbond = n;
@@ -195,11 +198,27 @@ PetscErrorCode PnNetworkSetBondStates(PnNetwork net, const PetscBool *intact)
   PetscFunctionReturn(0);
 }
 
+/* Fluid, thickness and model parameters reach the conductances (and h the
+ * volumes, whose history scales with them) at once when set up. */
+static PetscErrorCode apply_parameters(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  net->pc_age = net->pc_reuse_max;
+  if (!net->setup) PetscFunctionReturn(0);
+  if (net->cpar.thickness != net->h)
+    for (PetscInt i = 0; i < net->npore; i++) net->volume_prev[i] *= net->h / net->cpar.thickness;
+  net->cpar.thickness = net->h;
+  net->cpar.viscosity = net->mu;
+  PetscCall(PnNetworkComputeGeometry(net));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PnNetworkSetThickness(PnNetwork net, double h)
 {
   PetscFunctionBeginUser;
   PetscCheck(h > 0 && PetscIsNormalReal(h), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "thickness %g must be positive", h);
   net->h = h;
+  PetscCall(apply_parameters(net));
   PetscFunctionReturn(0);
 }
 
@@ -208,9 +227,9 @@ PetscErrorCode PnNetworkSetFluid(PnNetwork net, double viscosity, double bulk_mo
   PetscFunctionBeginUser;
   PetscCheck(viscosity > 0 && PetscIsNormalReal(viscosity), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "viscosity %g must be positive", viscosity);
   PetscCheck(bulk_modulus > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "bulk modulus %g must be positive (infinite: incompressible)", bulk_modulus);
-  net->mu     = viscosity;
-  net->Kf     = bulk_modulus;
-  net->pc_age = net->pc_reuse_max;
+  net->mu = viscosity;
+  net->Kf = bulk_modulus;
+  PetscCall(apply_parameters(net));
   PetscFunctionReturn(0);
 }
 
@@ -218,8 +237,7 @@ PetscErrorCode PnNetworkSetConductanceModel(PnNetwork net, const char *name)
 {
   PetscFunctionBeginUser;
   PetscCall(PnConductanceModelFind(name, &net->model));
-  net->pc_age = net->pc_reuse_max;
-  if (net->setup) PetscCall(PnNetworkRefreshConductances(net));
+  PetscCall(apply_parameters(net));
   PetscFunctionReturn(0);
 }
 
@@ -284,13 +302,26 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
   PetscCall(PetscOptionsInt("-porenet_pc_reuse", "Reuse the preconditioner for up to this many solves while the topology is unchanged", NULL,
                             net->pc_reuse_max, &net->pc_reuse_max, NULL));
   PetscOptionsEnd();
+  PetscCheck(net->hull_max_gap > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_hull_max_gap must be positive");
+  PetscCheck(net->update_tol >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_update_tol must be >= 0");
+  PetscCheck(net->cpar.min_gap >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_min_gap must be >= 0");
+  PetscCall(apply_parameters(net));
   PetscCall(KSPSetFromOptions(net->ksp));
+  {
+    /* the unpreconditioned norm is CG's; other methods keep their own
+     * unless -ksp_norm_type says otherwise */
+    PetscBool cg, norm_set;
+    PetscCall(PetscObjectTypeCompare((PetscObject)net->ksp, KSPCG, &cg));
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-ksp_norm_type", &norm_set));
+    if (!cg && !norm_set) PetscCall(KSPSetNormType(net->ksp, KSP_NORM_DEFAULT));
+  }
   {
     /* A direct solve (-ksp_type preonly) cannot start from a guess, and
      * with a stale factor it would return a wrong answer with nothing to
      * notice it: never reuse its preconditioner. */
     PetscBool preonly;
     PetscCall(PetscObjectTypeCompare((PetscObject)net->ksp, KSPPREONLY, &preonly));
+    net->true_residual_check = preonly ? PETSC_FALSE : PETSC_TRUE;
     if (preonly) {
       PetscCall(KSPSetInitialGuessNonzero(net->ksp, PETSC_FALSE));
       net->pc_reuse_max = 0;
@@ -307,16 +338,37 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
  * Returns the number of cells removed; the throats are left to rebuild. */
 static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
 {
-  const double max_gap = net->hull_max_gap * 2 * net->r_mean;
-  PetscBool   *drop;
-  PetscInt    *queue, nq = 0, np = 0, nc = 0;
+  double     max_gap = net->hull_max_gap * 2 * net->r_mean;
+  PetscBool *drop, *queued;
+  PetscInt  *queue, nq = 0, np = 0, nc = 0;
 
   PetscFunctionBeginUser;
   *removed = 0;
-  PetscCall(PetscCalloc1(net->npore + 1, &drop));
+  /* A dilute pack has hull throats as wide as its others and keeps them:
+   * only hull throats far wider than the typical (median) throat inside
+   * are artefacts. */
+  {
+    double  *gap;
+    PetscInt n = 0;
+    PetscCall(PetscMalloc1(net->nthroat + 1, &gap));
+    for (PetscInt t = 0; t < net->nthroat; t++)
+      if (net->throat[t].q >= 0) {
+        const PnDisk *a = &net->grain[net->throat[t].a], *b = &net->grain[net->throat[t].b];
+        gap[n++]        = PetscSqrtReal(PetscSqr(a->x - b->x) + PetscSqr(a->y - b->y)) - a->r - b->r;
+      }
+    if (n > 0) {
+      PetscCall(PetscSortReal(n, gap));
+      max_gap = PetscMax(max_gap, 4 * gap[n / 2]);
+    }
+    PetscCall(PetscFree(gap));
+  }
+  PetscCall(PetscCalloc2(net->npore + 1, &drop, net->nthroat + 1, &queued));
   PetscCall(PetscMalloc1(net->nthroat + 1, &queue));
   for (PetscInt t = 0; t < net->nthroat; t++)
-    if (net->throat[t].q < 0) queue[nq++] = t;
+    if (net->throat[t].q < 0) {
+      queue[nq++] = t;
+      queued[t]   = PETSC_TRUE;
+    }
   while (nq > 0) {
     const PnThroat *th = &net->throat[queue[--nq]];
     const PnDisk   *a = &net->grain[th->a], *b = &net->grain[th->b];
@@ -328,7 +380,10 @@ static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
     (*removed)++;
     for (PetscInt c = net->cell_ptr[p]; c < net->cell_ptr[p + 1]; c++) {
       const PetscInt t = net->corner_throat_next[c];
-      if (net->throat[t].q >= 0) queue[nq++] = t; /* now on the hull of the other cell */
+      if (net->throat[t].q >= 0 && !queued[t]) { /* now on the hull of the other cell */
+        queue[nq++] = t;
+        queued[t]   = PETSC_TRUE;
+      }
     }
   }
   if (*removed) {
@@ -344,7 +399,7 @@ static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
     PetscCall(PetscFree(net->corner_throat_next));
   }
   PetscCall(PetscFree(queue));
-  PetscCall(PetscFree(drop));
+  PetscCall(PetscFree2(drop, queued));
   PetscFunctionReturn(0);
 }
 
@@ -509,13 +564,29 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
         }
       }
       p[i] = w > 0 ? sum / w : 0;
-      v[i] = net->pore_volume[i]; /* no history: no volume-change source */
+      v[i] = net->pore_volume[i]; /* set below from the gone pores */
       net->pore_origin[i] = -1;
       info->pores_new++;
     }
   }
   info->pores_gone = 0;
-  for (PetscInt q = 0; q < old_npore; q++) info->pores_gone += used[q] ? 0 : 1;
+  {
+    /* The new pores fill the space of the gone ones: give them the gone
+     * pores' previous volume in proportion to their own, so the volume
+     * change of a remeshed region still enters the next transient step and
+     * brine mass is conserved across the rebuild. */
+    double gone_prev = 0, new_now = 0;
+    for (PetscInt q = 0; q < old_npore; q++)
+      if (!used[q]) {
+        info->pores_gone++;
+        gone_prev += old_v[q];
+      }
+    for (PetscInt i = 0; i < net->npore; i++)
+      if (net->pore_origin[i] < 0) new_now += net->pore_volume[i];
+    if (new_now > 0)
+      for (PetscInt i = 0; i < net->npore; i++)
+        if (net->pore_origin[i] < 0) v[i] = net->pore_volume[i] * gone_prev / new_now;
+  }
   PetscCall(PetscFree(net->pressure));
   PetscCall(PetscFree(net->volume_prev));
   net->pressure    = p;

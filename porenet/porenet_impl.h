@@ -52,7 +52,8 @@ struct _p_PnNetwork {
 
   /* solver: fixed CSR pattern filled in place */
   Mat       A, P; /* P: the matrix the preconditioner was built from */
-  Vec       x, rhs;
+  Vec       x, rhs, r;
+  PetscBool true_residual_check; /* a direct solve (preonly) has none to make */
   KSP       ksp;
   PetscInt *diag_pos, *throat_pos; /* throat_pos: 2 per interior throat */
   PetscInt  pc_reuse_max, pc_age, pc_iterations_ref;

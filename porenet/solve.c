@@ -27,6 +27,7 @@ PetscErrorCode PnNetworkFreeSolver(PnNetwork net)
   PetscCall(MatDestroy(&net->P));
   PetscCall(VecDestroy(&net->x));
   PetscCall(VecDestroy(&net->rhs));
+  PetscCall(VecDestroy(&net->r));
   PetscCall(PetscFree(net->diag_pos));
   PetscCall(PetscFree(net->throat_pos));
   PetscCall(PetscFree(net->cluster));
@@ -61,9 +62,11 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     net->P = P;
   } else {
     PetscCall(PnNetworkFreeSolver(net));
-    /* another number of pores: the KSP must forget the old operator
-     * (KSPReset keeps its type and options) */
+    /* another number of pores: the KSP must forget the old operator.
+     * KSPReset keeps its type and tolerances but drops viewers such as
+     * -ksp_view, so the options are read again. */
     PetscCall(KSPReset(net->ksp));
+    PetscCall(KSPSetFromOptions(net->ksp));
   }
   PetscCall(PetscCalloc1(n + 1, &count));
   for (PetscInt t = 0; t < net->nthroat; t++)
@@ -127,6 +130,7 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
   }
   net->nnz = nnz;
   PetscCall(MatCreateVecs(net->A, &net->x, &net->rhs));
+  PetscCall(VecDuplicate(net->x, &net->r));
   PetscCall(PetscFree(ia));
   PetscCall(PetscFree(ja));
   PetscCall(PetscFree(ent));
@@ -177,7 +181,8 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
 {
   PetscScalar    *a, *b;
   PetscInt       *sealed       = net->sealed;
-  const PetscBool compressible = dt > 0 && PetscIsNormalReal(net->Kf) ? PETSC_TRUE : PETSC_FALSE;
+  /* PETSC_INFINITY is finite (PETSC_MAX_REAL / 4): test against it, not isinf */
+  const PetscBool compressible = dt > 0 && net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
 
   PetscFunctionBeginUser;
   PetscCall(MatSeqAIJGetArray(net->A, &a));
@@ -207,6 +212,36 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
       a[net->diag_pos[i]] += c;
       b[i] += c * net->pressure[i];
     }
+  else {
+    *nsealed = find_sealed_pores(net, sealed);
+    if (*nsealed && dt > 0 && net->have_volume_prev) {
+      /* An incompressible sealed cluster whose volume changes has no
+       * solution. Checked per cluster (one growing must not hide another
+       * shrinking), against round-off of its own volume. */
+      double  *change, *volume;
+      PetscInt worst = -1;
+      PetscCall(PetscCalloc2(net->npore, &change, net->npore, &volume));
+      for (PetscInt i = 0; i < net->npore; i++)
+        if (sealed[i]) {
+          const PetscInt root = find_root(net->cluster, i);
+          change[root] += net->pore_volume[i] - net->volume_prev[i];
+          volume[root] += net->pore_volume[i];
+        }
+      for (PetscInt i = 0; i < net->npore; i++)
+        if (volume[i] > 0 && PetscAbsReal(change[i]) > 1e-12 * volume[i] && (worst < 0 || PetscAbsReal(change[i]) > PetscAbsReal(change[worst]))) worst = i;
+      if (worst >= 0) {
+        const double rate = change[worst] / dt, vol = volume[worst];
+        PetscCall(PetscFree2(change, volume));
+        PetscCall(MatSeqAIJRestoreArray(net->A, &a));
+        PetscCall(VecRestoreArray(net->rhs, &b));
+        SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP,
+                "a cluster of incompressible brine (%g m^3) is sealed from every fixed-pressure side while its volume changes by %g m^3/s: "
+                "no pressure satisfies that; give a finite -porenet_bulk_modulus",
+                vol, rate);
+      }
+      PetscCall(PetscFree2(change, volume));
+    }
+  }
   {
     /* Conductances in SI are 1e-10 to 1e-25: scale to a unit diagonal so
      * that absolute thresholds inside solvers (zero pivots of a direct
@@ -218,34 +253,16 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
       for (PetscInt i = 0; i < net->npore; i++) b[i] /= dmax;
     }
   }
-  if (!compressible) {
+  if (*nsealed) {
     /* A sealed incompressible cluster has no equation for its level: hold
-     * it (identity rows), unless it is being squeezed, which no pressure
-     * satisfies. No other row couples to it, so symmetry is kept. */
-    *nsealed = find_sealed_pores(net, sealed);
-    if (*nsealed) {
-      double squeeze = 0, vol = 0;
-      for (PetscInt i = 0; i < net->npore; i++)
-        if (sealed[i]) {
-          squeeze += b[i];
-          vol += net->pore_volume[i];
-        }
-      if (dt > 0 && PetscAbsReal(squeeze) * dt > 1e-12 * vol) {
-        PetscCall(MatSeqAIJRestoreArray(net->A, &a));
-        PetscCall(VecRestoreArray(net->rhs, &b));
-        SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP,
-                "%" PetscInt_FMT " pores of incompressible brine are sealed from every fixed-pressure side while their volume changes by %g m^3/s: "
-                "no pressure satisfies that; give a finite -porenet_bulk_modulus",
-                *nsealed, -squeeze);
+     * it (identity rows). No other row couples to it, so symmetry is kept. */
+    for (PetscInt t = 0; t < net->nthroat; t++)
+      if (net->throat[t].q >= 0 && sealed[net->throat[t].p]) a[net->throat_pos[2 * t]] = a[net->throat_pos[2 * t + 1]] = 0;
+    for (PetscInt i = 0; i < net->npore; i++)
+      if (sealed[i]) {
+        a[net->diag_pos[i]] = 1;
+        b[i]                = net->pressure[i];
       }
-      for (PetscInt t = 0; t < net->nthroat; t++)
-        if (net->throat[t].q >= 0 && sealed[net->throat[t].p]) a[net->throat_pos[2 * t]] = a[net->throat_pos[2 * t + 1]] = 0;
-      for (PetscInt i = 0; i < net->npore; i++)
-        if (sealed[i]) {
-          a[net->diag_pos[i]] = 1;
-          b[i]                = net->pressure[i];
-        }
-    }
   }
   PetscCall(MatSeqAIJRestoreArray(net->A, &a));
   PetscCall(VecRestoreArray(net->rhs, &b));
@@ -282,6 +299,28 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     PetscCall(KSPSolve(net->ksp, net->rhs, net->x));
     PetscCall(KSPGetConvergedReason(net->ksp, &reason));
     PetscCall(KSPGetIterationNumber(net->ksp, &its));
+    /* CG tests a recursively updated residual, which drifts from the true
+     * one when the matrix is ill-conditioned; what callers rely on (mass
+     * balance) is the true residual, so check it and continue from the
+     * current answer while that still makes progress (it cannot go below
+     * the round-off of A x). */
+    if (reason > 0 && net->true_residual_check) {
+      PetscReal rtol, rnorm, bnorm, last = PETSC_MAX_REAL;
+      PetscCall(KSPGetTolerances(net->ksp, &rtol, NULL, NULL, NULL));
+      PetscCall(VecNorm(net->rhs, NORM_2, &bnorm));
+      for (int restart = 0; restart < 5; restart++) {
+        PetscInt more;
+        PetscCall(MatResidual(net->A, net->rhs, net->x, net->r));
+        PetscCall(VecNorm(net->r, NORM_2, &rnorm));
+        if (rnorm <= rtol * bnorm || rnorm > 0.5 * last) break;
+        last = rnorm;
+        PetscCall(KSPSolve(net->ksp, net->rhs, net->x));
+        PetscCall(KSPGetConvergedReason(net->ksp, &reason));
+        PetscCall(KSPGetIterationNumber(net->ksp, &more));
+        its += more;
+        if (reason < 0) break;
+      }
+    }
     /* A stale preconditioner is the likeliest cause of a failure: retry once
      * with a fresh one before calling the solve diverged. */
     if (reason < 0 && !fresh) {
@@ -356,10 +395,13 @@ PetscErrorCode PnNetworkComputeForces(PnNetwork net, double *f)
   PetscFunctionReturn(0);
 }
 
+/* Solves into the network's own arrays, so the state of a running
+ * simulation (pressures, volume history, boundaries) is saved and put back. */
 PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky)
 {
   PnBCType     saved_type[PN_NSIDES];
-  double       saved_p[PN_NSIDES];
+  double       saved_p[PN_NSIDES], *saved_pressure, *saved_volume;
+  PetscBool    saved_have = net->have_volume_prev;
   const double w = net->box[1] - net->box[0], hgt = net->box[3] - net->box[2];
 
   PetscFunctionBeginUser;
@@ -367,6 +409,9 @@ PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky)
   PetscCheck(net->npore > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "the pack has no pores: no permeability");
   PetscCall(PetscArraycpy(saved_type, net->bc_type, PN_NSIDES));
   PetscCall(PetscArraycpy(saved_p, net->bc_pressure, PN_NSIDES));
+  PetscCall(PetscMalloc2(net->npore, &saved_pressure, net->npore, &saved_volume));
+  PetscCall(PetscArraycpy(saved_pressure, net->pressure, net->npore));
+  PetscCall(PetscArraycpy(saved_volume, net->volume_prev, net->npore));
   for (int dir = 0; dir < 2; dir++) {
     const PnSide in = dir ? PN_SIDE_YMIN : PN_SIDE_XMIN, out = dir ? PN_SIDE_YMAX : PN_SIDE_XMAX;
     double       q;
@@ -379,5 +424,9 @@ PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky)
     else *kx = q * net->mu * w / (net->h * hgt);
   }
   for (int s = 0; s < PN_NSIDES; s++) PetscCall(PnNetworkSetBoundary(net, (PnSide)s, saved_type[s], saved_p[s]));
+  PetscCall(PetscArraycpy(net->pressure, saved_pressure, net->npore));
+  PetscCall(PetscArraycpy(net->volume_prev, saved_volume, net->npore));
+  net->have_volume_prev = saved_have;
+  PetscCall(PetscFree2(saved_pressure, saved_volume));
   PetscFunctionReturn(0);
 }

@@ -156,8 +156,8 @@ PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
   double w;
 
   PetscFunctionBeginUser;
-  /* concave corners count on the same scale as power violations */
-  w = worst_turn(net);
+  /* an inverted or concave corner beyond round-off always needs a repair */
+  w = worst_turn(net) > 1e-12 ? PETSC_MAX_REAL : 0;
   for (PetscInt t = 0; t < net->nthroat; t++) {
     double wt;
     PetscCall(PnNetworkPowerTestThroat(net, t, &wt));
@@ -170,8 +170,9 @@ PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
 /* Lawson flips for the local power test, in passes: each pass flips every
  * violating throat between two triangles whose cells no other flip of the
  * pass touches, then rebuilds the throats (O(n)). A violation on a polygon
- * cell, an unflippable (non-convex) pair, or an inverted cell ends the
- * repair unfinished, and the caller retriangulates from scratch. */
+ * cell, an unflippable (non-convex) pair, or a cell still inverted when no
+ * flip is left ends the repair unfinished, and the caller retriangulates
+ * from scratch. */
 PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscInt *nflips)
 {
   const double r2 = net->r_mean * net->r_mean, tol = net->update_tol * r2;
@@ -185,11 +186,10 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
   for (int pass = 0; pass < max_passes; pass++) {
     PetscInt flips = 0, blocked = 0;
     PetscCall(PetscArrayzero(touched, net->npore));
-    if (worst_turn(net) * r2 > tol) blocked++;
     for (PetscInt t = 0; t < net->nthroat && !blocked; t++) {
       const PnThroat *th = &net->throat[t];
       PetscInt       *P, *Q, c = -1, d = -1;
-      if (th->q < 0) continue;
+      if (th->q < 0 || touched[th->p] || touched[th->q]) continue; /* next pass */
       P = &net->cell_grain[net->cell_ptr[th->p]];
       Q = &net->cell_grain[net->cell_ptr[th->q]];
       /* P = (a, b, c) and Q = (b, a, d), both ccw */
@@ -207,7 +207,6 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
         continue;
       }
       if (power_excess(&net->grain[th->a], &net->grain[th->b], &net->grain[c], &net->grain[d]) >= -tol) continue;
-      if (touched[th->p] || touched[th->q]) continue; /* next pass */
       if (orientation(&net->grain[th->a], &net->grain[d], &net->grain[c]) <= 0 || orientation(&net->grain[d], &net->grain[th->b], &net->grain[c]) <= 0) {
         blocked++;
         continue;
@@ -219,7 +218,8 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
     }
     if (blocked) break;
     if (!flips) {
-      *repaired = PETSC_TRUE;
+      /* flips also undo inversions; one left needs a retriangulation */
+      *repaired = worst_turn(net) > 1e-12 ? PETSC_FALSE : PETSC_TRUE;
       break;
     }
     *nflips += flips;

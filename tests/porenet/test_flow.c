@@ -113,25 +113,147 @@ static void steady_flow_conserves_mass(void **state)
   OK(PnPackFree(&pack));
 }
 
-/* Touching grains with a virtual aperture of 1e-4 r next to open throats:
- * conductance contrast ~1e12. CG + AMG must agree with a direct solve. */
+/* Touching grains (gap 0, virtual aperture 1e-4 r) next to the wide
+ * throats across two-grain holes: conductance contrast C above 1e12
+ * (checked). Mass balance holds to the residual bound as at any contrast.
+ * How well any double-precision solve knows k is limited by the diagonal
+ * of a row that adds conductances C apart, which carries round-off C eps:
+ * CG + AMG, run to rtol 1e-14, must agree with a direct Cholesky solve
+ * within 10 C eps. */
 static void conductance_contrast_1e12(void **state)
 {
-  PnPack pack;
-  double kx, ky, kxd, kyd;
+  PnPack    pack, holed;
+  PnNetwork net;
+  double    kx, ky, kxd, kyd, gmin = PETSC_MAX_REAL, gmax = 0, qin, qout, bnorm = 0, limit;
+  PetscInt  n = 0;
   (void)state;
-  OK(PnPackRandom(3000, 5e-5, 1e-4, 0.8, 13, 0.02, &pack));
+  OK(PnPackTriangular(1e-4, 0, 16, 16, &pack));
+  holed = pack;
+  OK(PetscMalloc1(pack.n, &holed.disk));
+  for (PetscInt i = 0; i < pack.n; i++) {
+    PetscInt  row = i / 16, col = i % 16;
+    PetscBool hole = PETSC_FALSE;
+    for (PetscInt c = col - 1; c <= col; c++)
+      if (row > 1 && row < 14 && c > 1 && c < 13 && (row * 7 + c * 3) % 11 == 0) hole = PETSC_TRUE;
+    if (!hole) holed.disk[n++] = pack.disk[i];
+  }
+  holed.n = n;
   OK(PetscOptionsSetValue(NULL, "-porenet_residual_aperture", "1e-4"));
-  permeability_of(&pack, &kx, &ky);
+  net = network_on(&holed);
+  OK(PnNetworkSetBoundary(net, PN_SIDE_XMIN, PN_BC_PRESSURE, 1.0));
+  OK(PnNetworkSetBoundary(net, PN_SIDE_XMAX, PN_BC_PRESSURE, 0.0));
+  OK(PnNetworkSetUp(net));
+  for (PetscInt t = 0; t < net->nthroat; t++)
+    if (net->throat[t].q >= 0) {
+      gmin = PetscMin(gmin, net->throat_cond[t]);
+      gmax = PetscMax(gmax, net->throat_cond[t]);
+    }
+  OK(PnNetworkSolveSteady(net));
+  OK(PnNetworkGetBoundaryInflow(net, PN_SIDE_XMIN, &qin));
+  OK(PnNetworkGetBoundaryInflow(net, PN_SIDE_XMAX, &qout));
+  for (PetscInt t = 0; t < net->nthroat; t++)
+    if (net->throat[t].q == -1 - PN_SIDE_XMIN) bnorm += PetscSqr(net->throat_cond[t]);
+  assert_true(fabs(qin + qout) <= sqrt((double)net->npore) * rtol * sqrt(bnorm));
+  OK(PnNetworkDestroy(&net));
+  OK(PetscOptionsSetValue(NULL, "-ksp_rtol", "1e-14"));
+  permeability_of(&holed, &kx, &ky);
+  OK(PetscOptionsClearValue(NULL, "-ksp_rtol"));
   OK(PetscOptionsSetValue(NULL, "-ksp_type", "preonly"));
   OK(PetscOptionsSetValue(NULL, "-pc_type", "cholesky"));
-  permeability_of(&pack, &kxd, &kyd);
+  permeability_of(&holed, &kxd, &kyd);
   OK(PetscOptionsClearValue(NULL, "-ksp_type"));
   OK(PetscOptionsClearValue(NULL, "-pc_type"));
   OK(PetscOptionsClearValue(NULL, "-porenet_residual_aperture"));
-  print_message("contrast 1e12: CG+AMG kx %.10g ky %.10g, Cholesky kx %.10g ky %.10g\n", kx, ky, kxd, kyd);
-  assert_true(fabs(kx / kxd - 1) < 1e-6);
-  assert_true(fabs(ky / kyd - 1) < 1e-6);
+  limit = 10 * (gmax / gmin) * PETSC_MACHINE_EPSILON;
+  print_message("contrast %.2g: mass imbalance %.3g of inflow; CG+AMG kx %.10g ky %.10g, Cholesky kx %.10g ky %.10g (limit %.2g)\n", gmax / gmin,
+                fabs(qin + qout) / qin, kx, ky, kxd, kyd, limit);
+  assert_true(gmax / gmin >= 1e12);
+  assert_true(fabs(kx / kxd - 1) < limit);
+  assert_true(fabs(ky / kyd - 1) < limit);
+  OK(PetscFree(holed.disk));
+  OK(PnPackFree(&pack));
+}
+
+/* Fluid and thickness changed after set-up reach the conductances: k is a
+ * property of the pack alone. Permeability leaves the state of a running
+ * network as it found it. */
+static void parameters_after_setup(void **state)
+{
+  PnPack    pack;
+  PnNetwork net;
+  double    kx, ky, kx2, ky2, *p0;
+  const double *p;
+  (void)state;
+  OK(PnPackSquare(1e-4, 2e-5, 7, 11, &pack));
+  net = network_on(&pack);
+  OK(PnNetworkSetUp(net));
+  OK(PnNetworkPermeability(net, &kx, &ky));
+  OK(PnNetworkSetFluid(net, 2e-3, 2.2e9));
+  OK(PnNetworkSetThickness(net, 4 * net->h));
+  OK(PnNetworkPermeability(net, &kx2, &ky2));
+  assert_true(fabs(kx2 / kx - 1) < 1e-8 && fabs(ky2 / ky - 1) < 1e-8);
+  OK(PetscMalloc1(net->npore, &p0));
+  for (PetscInt i = 0; i < net->npore; i++) p0[i] = 1e3 * i;
+  OK(PnNetworkSetPressures(net, p0));
+  OK(PnNetworkPermeability(net, &kx2, &ky2));
+  OK(PnNetworkGetPressures(net, &p));
+  for (PetscInt i = 0; i < net->npore; i++) assert_true(p[i] == p0[i]);
+  OK(PetscFree(p0));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
+/* Transient flow with the volume-change source: a pack squeezed slowly
+ * toward its drained top. Per step, brine mass balances:
+ *   sum_i [ (V_i/K)(p_i - p_i^n) + (V_i - V_i^n) ] / dt = inflow through ymax
+ * up to the solve's residual, |sum r_i| <= sqrt(n) rtol ||b||. */
+static void transient_mass_balance(void **state)
+{
+  const double K = 2.2e9, dt = 1e-6, rtol = 1e-10;
+  PnPack       pack;
+  PnNetwork    net;
+  PnDisk      *moved;
+  double      *p_old, *v_old;
+  (void)state;
+  OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 31, 0.02, &pack));
+  OK(PetscMalloc3(pack.n, &moved, 2 * pack.n, &p_old, 2 * pack.n, &v_old));
+  net = network_on(&pack);
+  OK(PnNetworkSetBoundary(net, PN_SIDE_YMAX, PN_BC_PRESSURE, 0));
+  OK(PnNetworkSetUp(net));
+  for (PetscInt s = 1; s <= 5; s++) {
+    const double squeeze = 1 - 2e-6 * s;
+    double       storage = 0, inflow, bnorm;
+    for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){pack.disk[i].x, pack.box[3] - (pack.box[3] - pack.disk[i].y) * squeeze, pack.disk[i].r};
+    OK(PetscArraycpy(p_old, net->pressure, net->npore));
+    OK(PetscArraycpy(v_old, net->pore_volume, net->npore));
+    OK(PnNetworkUpdate(net, moved, NULL));
+    assert_true(net->pore_origin == NULL); /* same pores: p_old and v_old apply */
+    OK(PnNetworkSolveTransient(net, dt));
+    for (PetscInt i = 0; i < net->npore; i++) storage += (net->pore_volume[i] / K * (net->pressure[i] - p_old[i]) + net->pore_volume[i] - v_old[i]) / dt;
+    OK(PnNetworkGetBoundaryInflow(net, PN_SIDE_YMAX, &inflow));
+    /* ||b|| in SI: the system is solved scaled by its largest diagonal */
+    OK(VecNorm(net->rhs, NORM_2, &bnorm));
+    {
+      double dmax = 0, *d;
+      OK(PetscMalloc1(net->npore, &d));
+      for (PetscInt i = 0; i < net->npore; i++) d[i] = net->pore_volume[i] / (K * dt);
+      for (PetscInt t = 0; t < net->nthroat; t++) {
+        const PnThroat *th = &net->throat[t];
+        if (th->q >= 0) d[th->q] += net->throat_cond[t];
+        if (th->q >= 0 || net->bc_type[-1 - th->q] == PN_BC_PRESSURE) d[th->p] += net->throat_cond[t];
+      }
+      for (PetscInt i = 0; i < net->npore; i++) dmax = PetscMax(dmax, d[i]);
+      OK(PetscFree(d));
+      bnorm *= dmax;
+    }
+    if (s == 5)
+      print_message("transient balance: storage + dV %.6g m^3/s, inflow %.6g m^3/s, imbalance %.3g (bound %.3g)\n", storage, inflow, storage - inflow,
+                    sqrt((double)net->npore) * rtol * bnorm);
+    assert_true(fabs(storage) > 0);
+    assert_true(fabs(storage - inflow) <= sqrt((double)net->npore) * rtol * bnorm);
+  }
+  OK(PetscFree3(moved, p_old, v_old));
+  OK(PnNetworkDestroy(&net));
   OK(PnPackFree(&pack));
 }
 
@@ -160,9 +282,22 @@ static void sealed_clusters(void **state)
   /* every hull throat facing ymin is bonded, so this side is sealed too */
   OK(PnNetworkSetBoundary(net, PN_SIDE_YMIN, PN_BC_PRESSURE, 1.0e4));
   OK(PnNetworkSetUp(net));
+  {
+    double *held;
+    OK(PetscMalloc1(net->npore, &held));
+    for (PetscInt i = 0; i < net->npore; i++) held[i] = 5.0e3 + i;
+    OK(PnNetworkSetPressures(net, held));
+    OK(PetscFree(held));
+  }
   OK(PnNetworkSolveSteady(net));
   OK(PnNetworkGetPressures(net, &p));
-  for (PetscInt i = 0; i < net->npore; i++) assert_true(p[i] == 0.0);
+  for (PetscInt i = 0; i < net->npore; i++) assert_true(p[i] == 5.0e3 + i);
+  {
+    double *zero;
+    OK(PetscCalloc1(net->npore, &zero));
+    OK(PnNetworkSetPressures(net, zero));
+    OK(PetscFree(zero));
+  }
   OK(PnNetworkGetPoreVolumes(net, &v));
   OK(PetscMalloc1(net->npore, &v0));
   OK(PetscArraycpy(v0, v, net->npore));
@@ -173,9 +308,9 @@ static void sealed_clusters(void **state)
   OK(PnNetworkGetPoreVolumes(net, &v));
   for (PetscInt i = 0; i < net->npore; i++) assert_true(fabs(p[i] + K * (v[i] - v0[i]) / v[i]) <= 1e-9 * fabs(p[i]) + 1e-12);
   for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){pack.disk[i].x * 0.9998, pack.disk[i].y * 0.9998, pack.disk[i].r};
-  OK(PnNetworkSetFluid(net, 1e-3, PETSC_INFINITY));
+  OK(PnNetworkSetFluid(net, 1e-3, INFINITY));
   OK(PnNetworkUpdate(net, moved, NULL));
-  FAILS(PnNetworkSolveTransient(net, dt));
+  FAILS_WITH(PnNetworkSolveTransient(net, dt), "sealed from every fixed-pressure side");
   OK(PetscFree(v0));
   OK(PetscFree2(bonds, moved));
   OK(PnNetworkDestroy(&net));
@@ -238,7 +373,8 @@ int main(int argc, char **argv)
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(square_lattice_closed_form), cmocka_unit_test(permeability_scales_as_d2), cmocka_unit_test(rotation_swaps_kx_ky),
     cmocka_unit_test(steady_flow_conserves_mass), cmocka_unit_test(conductance_contrast_1e12), cmocka_unit_test(sealed_clusters),
-    cmocka_unit_test(bond_gate), cmocka_unit_test(diverged_solve_is_an_error),
+    cmocka_unit_test(bond_gate), cmocka_unit_test(diverged_solve_is_an_error), cmocka_unit_test(parameters_after_setup),
+    cmocka_unit_test(transient_mass_balance),
   };
   return RUN(tests);
 }

@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -25,6 +26,21 @@ static inline PetscErrorCode expect_error_begin(void)
     e_ = (call);                        \
     OK(PetscPopErrorHandler());         \
     assert_int_not_equal((int)e_, 0);   \
+  } while (0)
+
+/* Expect a PETSc error whose message contains the given text. */
+#define FAILS_WITH(call, text)                                   \
+  do {                                                           \
+    PetscErrorCode e_;                                           \
+    const char    *generic_;                                     \
+    char          *specific_ = NULL;                             \
+    OK(expect_error_begin());                                    \
+    e_ = (call);                                                 \
+    OK(PetscPopErrorHandler());                                  \
+    assert_int_not_equal((int)e_, 0);                            \
+    PetscErrorMessage(e_, &generic_, &specific_);                \
+    assert_non_null(specific_);                                  \
+    assert_non_null(strstr(specific_, text));                    \
   } while (0)
 
 /* Network on a pack with the default options and the pack's box. */
