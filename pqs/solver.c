@@ -338,6 +338,16 @@ static PetscBool Trapped(PqsSolver s, PetscInt k)
   return (PetscBool)(s->trap_w[k] || s->trap_nw[k]);
 }
 
+static PetscBool Counts(PqsSolver s, PetscInt i, PetscInt j)
+{
+  const PqsGrid *g = &s->g;
+  if (i < 0) return (PetscBool)(g->side[PQS_LEFT] != PQS_OUTLET);
+  if (i >= g->nx) return (PetscBool)(g->side[PQS_RIGHT] != PQS_OUTLET);
+  if (j < 0) return (PetscBool)(g->side[PQS_BOTTOM] != PQS_OUTLET);
+  if (j >= g->ny) return (PetscBool)(g->side[PQS_TOP] != PQS_OUTLET);
+  return PETSC_TRUE;
+}
+
 static PetscBool Free(PqsSolver s, PetscInt k)
 {
   const PetscInt sy = s->g.nx + 2 * PQS_GHOST;
@@ -345,11 +355,11 @@ static PetscBool Free(PqsSolver s, PetscInt k)
   const PetscBool n = (PetscBool)(p[0] < 0);
   const PetscInt  i = k % sy - PQS_GHOST, j = k / sy - PQS_GHOST;
   if (!(s->psi[k] < -1.5 * s->g.dx)) return PETSC_FALSE;
-  /* sign changes against ghost cells do not count (at the outlet after
+  /* sign changes against the outlet's ghost cells do not count (after
    * percolation the NW leaves the box there and no meniscus stands), nor
    * against trapped cells (that interface is held by the trapping) */
-  return (PetscBool)((i + 1 < s->g.nx && n != (p[1] < 0) && !Trapped(s, k + 1)) || (i > 0 && n != (p[-1] < 0) && !Trapped(s, k - 1)) ||
-                     (j + 1 < s->g.ny && n != (p[sy] < 0) && !Trapped(s, k + sy)) || (j > 0 && n != (p[-sy] < 0) && !Trapped(s, k - sy)));
+  return (PetscBool)((Counts(s, i + 1, j) && n != (p[1] < 0) && !Trapped(s, k + 1)) || (Counts(s, i - 1, j) && n != (p[-1] < 0) && !Trapped(s, k - 1)) ||
+                     (Counts(s, i, j + 1) && n != (p[sy] < 0) && !Trapped(s, k + sy)) || (Counts(s, i, j - 1) && n != (p[-sy] < 0) && !Trapped(s, k - sy)));
 }
 
 static PetscErrorCode Reinitialise(PqsSolver s)
