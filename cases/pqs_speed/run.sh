@@ -11,7 +11,7 @@ GRIDS=${GRIDS:-"10 20 40 80"}
 PACKS=${PACKS:-"throat fig8"}
 cd "$here"
 printf 'box -1.2 1.2 -1.5 1.5\n0 -1.15 1\n0 1.15 1\n' > throat.pack
-python3 ../pqs_fig8_9/make_pack.py fig8.pack
+${PY:-/usr/bin/python3} ../pqs_fig8_9/make_pack.py fig8.pack
 echo "| pack | R/dx | grid | C_crit | 2/g | error | wall s | peak MB |" > table.md
 echo "|---|---|---|---|---|---|---|---|" >> table.md
 for p in $PACKS; do
