@@ -75,7 +75,7 @@ for i in range(n):
         if x < xc or math.hypot(x - xc, y) < R: nw += 1
 sw_exact = 1 - nw / pore
 print("Sw level set %.4f, arc %.4f" % (sw, sw_exact))
-sys.exit(0 if abs(sw - sw_exact) < 0.01 else 1)
+sys.exit(0 if abs(sw - sw_exact) < 0.005 else 1)
 PY
   ;;
 underresolved)
