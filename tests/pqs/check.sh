@@ -51,9 +51,9 @@ throat)
   ;;
 arc)
   # below critical the meniscus is an arc of radius 1/C tangent to both
-  # disks, centred at x = -sqrt((1 + 1/C)^2 - 1.15^2) on the axis. Sw must
-  # equal the pore area beyond that arc within 0.01: one cell row along
-  # the meniscus and the contact lines is about 0.005 of the pore area
+  # disks, centred at x = -sqrt((1 + 1/C)^2 - 1.15^2) on the axis. Sw counts
+  # cells, so it can differ from the exact area by up to half a cell per
+  # cell the arc crosses: about 9 cells of the ~1000 pore cells, 0.005
   twodisk 0.3 1 1
   "$pqs" -pqs_pack pack.txt -pqs_cells_per_radius 20 -pqs_c_start 4 -pqs_c_step 1 -pqs_c_max 4 -pqs_out o > out.txt 2>&1 || fail "pqs failed"
   grep -q "NOT CONVERGED" out.txt && fail "not converged"
