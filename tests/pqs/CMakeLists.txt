@@ -32,5 +32,7 @@ add_test(NAME pqs_unknown_option COMMAND sh ${CHECK} unknown ${PQS_EXE})
 add_test(NAME pqs_help COMMAND sh ${CHECK} help ${PQS_EXE})
 if(PQS_LONG_TESTS)
   add_test(NAME pqs_throat_convergence COMMAND sh ${CHECK} convergence ${PQS_EXE})
-  set_tests_properties(pqs_throat_convergence PROPERTIES LABELS long)
+  # 220 s, and it FAILS today (percolation 6.45 for 6.667): see pqs/README.md
+  add_test(NAME pqs_lattice_overshoot_edge COMMAND sh ${CHECK} lattice ${PQS_EXE})
+  set_tests_properties(pqs_throat_convergence pqs_lattice_overshoot_edge PROPERTIES LABELS long)
 endif()

@@ -78,6 +78,21 @@ print("Sw level set %.4f, arc %.4f" % (sw, sw_exact))
 sys.exit(0 if abs(sw - sw_exact) < 0.005 else 1)
 PY
   ;;
+lattice)
+  # stationary triangular lattice (3 rows x 4 unit disks, gap 0.3) drains
+  # at 2/g = 6.667 within 1 %; the box cuts the bottom and top rows (grains
+  # on the domain edge), and the single step from C = 2 to 12 overshoots
+  # every throat at once, so only the step refinement can find 2/g
+  awk 'BEGIN { g = 0.3; s = 2 + g; dy = s * sqrt(3) / 2;
+    printf "box 0 %.17g 0.3 %.17g\n", 4 * s + s / 2, 2 + 2 * dy - 0.3;
+    for (j = 0; j < 3; j++) for (i = 0; i < 4; i++) printf "%.17g %.17g 1\n", 1 + i * s + (j % 2 ? s / 2 : 0), 1 + j * dy }' > pack.txt
+  "$pqs" -pqs_pack pack.txt -pqs_cells_per_radius 20 -pqs_c_start 2 -pqs_c_step 10 -pqs_c_max 12 -pqs_out o > out.txt 2> err.txt \
+    || { cat out.txt err.txt; fail "pqs failed"; }
+  grep -q "NOT CONVERGED" out.txt && { cat out.txt; fail "a step did not converge"; }
+  c=$(tail -1 out.txt | sed 's/percolation_curvature=//')
+  awk -v c="$c" 'BEGIN { e = 2 / 0.3; err = (c - e) / e; printf "lattice percolation %s, 2/g %g, relative error %+.2e\n", c, e, err; exit !(err < 0.01 && err > -0.01) }' \
+    || { cat out.txt; fail "lattice percolation not within 1% of 2/g"; }
+  ;;
 underresolved)
   twodisk 0.08 1 1
   "$pqs" -pqs_pack pack.txt -pqs_dx 0.05 -pqs_c_start 10 -pqs_c_max 10 -pqs_out o > out.txt 2> err.txt || fail "pqs failed"
