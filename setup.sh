@@ -3,7 +3,8 @@
 # configures and builds into build/, then runs what was asked:
 #   ./setup.sh          install and build
 #   ./setup.sh run      ... and run the main job on the built-in default case
-#   ./setup.sh test     ... and run the default ctest suite
+#   ./setup.sh test     ... and run the default ctest suite (all but the
+#                       tests labelled long; run those with ctest -L long)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -36,6 +37,6 @@ cmake --build build -j "$(nproc)"
 case "${1:-}" in
   "") ;;
   run)  shift; exec build/porenet/porenet demo "$@" ;;
-  test) shift; cd build && exec ctest --output-on-failure -j "$(nproc)" "$@" ;;
+  test) shift; cd build && exec ctest --output-on-failure -j "$(nproc)" -LE long "$@" ;;
   *) echo "setup: unknown command '$1' (expected: run, test)" >&2; exit 2 ;;
 esac

@@ -1,7 +1,6 @@
-# pqs verification. Plain `ctest` runs the default set (a few minutes on
-# two cores); the grid-convergence study is registered only with
-# -DPQS_LONG_TESTS=ON.
-option(PQS_LONG_TESTS "register the slow pqs grid-convergence tests" OFF)
+# pqs verification. The slow grid-convergence runs carry the label `long`:
+# `./setup.sh test` (ctest -LE long) leaves them out, `ctest -L long` runs
+# them.
 
 add_executable(test_pqs_kernels test_kernels.c)
 target_link_libraries(test_pqs_kernels PRIVATE pqslib PkgConfig::CMOCKA)
@@ -30,9 +29,7 @@ add_test(NAME pqs_disk_outside_box COMMAND sh ${CHECK} outside ${PQS_EXE})
 add_test(NAME pqs_grid_too_coarse COMMAND sh ${CHECK} coarse ${PQS_EXE})
 add_test(NAME pqs_unknown_option COMMAND sh ${CHECK} unknown ${PQS_EXE})
 add_test(NAME pqs_help COMMAND sh ${CHECK} help ${PQS_EXE})
-if(PQS_LONG_TESTS)
-  add_test(NAME pqs_throat_convergence COMMAND sh ${CHECK} convergence ${PQS_EXE})
-  # 220 s, and it FAILS today (percolation 6.45 for 6.667): see pqs/README.md
-  add_test(NAME pqs_lattice_overshoot_edge COMMAND sh ${CHECK} lattice ${PQS_EXE})
-  set_tests_properties(pqs_throat_convergence pqs_lattice_overshoot_edge PROPERTIES LABELS long)
-endif()
+add_test(NAME pqs_throat_convergence COMMAND sh ${CHECK} convergence ${PQS_EXE})
+# 220 s, and it FAILS today (percolation 6.45 for 6.667): see pqs/README.md
+add_test(NAME pqs_lattice_overshoot_edge COMMAND sh ${CHECK} lattice ${PQS_EXE})
+set_tests_properties(pqs_throat_convergence pqs_lattice_overshoot_edge PROPERTIES LABELS long TIMEOUT 3600)
