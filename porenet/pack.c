@@ -38,7 +38,7 @@ static int parse_numbers(char *s, double *v, int max, int *extra)
   return rc < 0 ? -1 : n;
 }
 
-PetscErrorCode PnPackRead(const char *path, PnPack *pack)
+static PetscErrorCode read_pack(const char *path, PnPack *pack)
 {
   FILE    *f;
   char    *line = NULL;
@@ -112,6 +112,20 @@ PetscErrorCode PnPackRead(const char *path, PnPack *pack)
   }
   fclose(f);
   free(line);
+  PetscFunctionReturn(0);
+}
+
+/* On a bad file nothing read so far is kept. */
+PetscErrorCode PnPackRead(const char *path, PnPack *pack)
+{
+  PetscErrorCode ierr;
+
+  PetscFunctionBeginUser;
+  ierr = read_pack(path, pack);
+  if (ierr) {
+    PetscCall(PnPackFree(pack));
+    return ierr;
+  }
   PetscFunctionReturn(0);
 }
 
