@@ -36,13 +36,6 @@ static PetscErrorCode check_unused_options(PetscBool final)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode help_requested(PetscBool *flag)
-{
-  PetscFunctionBeginUser;
-  PetscCall(PetscOptionsHasHelp(NULL, flag));
-  PetscFunctionReturn(0);
-}
-
 static PetscErrorCode generate(const char *kind, PnPack *pack, char *out, size_t outlen)
 {
   PetscBool tri, sq, rnd, set;
@@ -88,7 +81,7 @@ static PetscErrorCode permeability(PnPack *pack, const char *source, const char 
   PetscCall(PnNetworkSetDisks(net, pack->n, pack->disk));
   if (pack->has_box) PetscCall(PnNetworkSetBox(net, pack->box));
   PetscCall(PnNetworkSetFromOptions(net));
-  PetscCall(help_requested(&helped));
+  PetscCall(PetscOptionsHasHelp(NULL, &helped));
   if (helped) {
     PetscCall(PnNetworkDestroy(&net));
     PetscFunctionReturn(0);
@@ -148,7 +141,7 @@ static PetscErrorCode run(const char *command, const char *arg)
   } else if (is_gen) {
     PetscCheck(arg, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "usage: porenet gen triangular|square|random -gen_out FILE [options]");
     PetscCall(generate(arg, &pack, out, sizeof(out)));
-    PetscCall(help_requested(&helped));
+    PetscCall(PetscOptionsHasHelp(NULL, &helped));
     if (!helped) {
       PetscCheck(out[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "porenet gen: give the output file with -gen_out FILE");
       PetscCall(check_unused_options(PETSC_FALSE));

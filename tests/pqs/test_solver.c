@@ -58,37 +58,36 @@ static PetscInt count(PqsSolver s, PetscBool nw)
   return n;
 }
 
-static void test_trapped_nw_blob(void **state)
+/* A trapped phase (sign +1: a non-wetting blob; -1: a wetting pocket)
+ * keeps every one of its cells through a relaxation at C = 5. */
+static void check_trapped_phase_kept(int sign)
 {
-  PqsSolver   s = make();
-  PqsStepInfo info = {0};
-  PetscInt    before;
-  (void)state;
-  impose(s, 1);
-  before = count(s, PETSC_TRUE);
+  const PetscBool nw = sign > 0 ? PETSC_TRUE : PETSC_FALSE;
+  PqsSolver       s  = make();
+  PqsStepInfo     info = {0};
+  PetscInt        before;
+  impose(s, sign);
+  before = count(s, nw);
   assert_true(before > 100);
   assert_int_equal(PqsSolverUpdateTrapping(s), 0);
   assert_int_equal(PqsSolverRelax(s, 5, &info), 0);
+  print_message("%s: %d cells before, %d after, residual %g after %d steps\n", nw ? "blob" : "pocket", (int)before, (int)count(s, nw), info.residual,
+                (int)info.iterations);
   assert_true(info.converged);
-  assert_int_equal(count(s, PETSC_TRUE), before);
+  assert_int_equal(count(s, nw), before);
   PqsSolverDestroy(&s);
+}
+
+static void test_trapped_nw_blob(void **state)
+{
+  (void)state;
+  check_trapped_phase_kept(1);
 }
 
 static void test_trapped_wetting_pocket(void **state)
 {
-  PqsSolver   s = make();
-  PqsStepInfo info = {0};
-  PetscInt    before;
   (void)state;
-  impose(s, -1);
-  before = count(s, PETSC_FALSE);
-  assert_true(before > 100);
-  assert_int_equal(PqsSolverUpdateTrapping(s), 0);
-  assert_int_equal(PqsSolverRelax(s, 5, &info), 0);
-  print_message("pocket: %d cells before, %d after, residual %g after %d steps\n", (int)before, (int)count(s, PETSC_FALSE), info.residual, (int)info.iterations);
-  assert_int_equal(count(s, PETSC_FALSE), before);
-  assert_true(info.converged);
-  PqsSolverDestroy(&s);
+  check_trapped_phase_kept(-1);
 }
 
 /* Control: without trapping the same blob is not held (it grows at C = 5,
