@@ -6,35 +6,11 @@
  * nothing used (a typo) is an error. */
 #include <string.h>
 
+#include "options_check.h"
 #include "porenet.h"
 
 static const char help[] = "porenet: pore network of a 2D disk pack, brine flow by PETSc KSP.\n"
                            "usage: porenet perm PACKFILE [options] | porenet gen triangular|square|random [options] | porenet demo [options]\n";
-
-/* Refuse options that nothing read. Before the work starts every option
- * must have been read except PETSc's own solver and viewer options, some of
- * which (-ksp_view, -ksp_converged_reason, ...) are only read during the
- * solve; those are checked once more at the end. */
-static PetscErrorCode check_unused_options(PetscBool final)
-{
-  static const char *const late[] = {"ksp_", "pc_", "mat_", "vec_", "log", "info", "malloc", "options_"};
-  PetscInt                 N;
-  char                   **names, **values, msg[1024] = "";
-
-  PetscFunctionBeginUser;
-  PetscCall(PetscOptionsLeftGet(NULL, &N, &names, &values));
-  for (PetscInt i = 0; i < N; i++) {
-    PetscBool skip = PETSC_FALSE;
-    for (size_t k = 0; !final && k < sizeof(late) / sizeof(late[0]); k++)
-      if (!strncmp(names[i], late[k], strlen(late[k]))) skip = PETSC_TRUE;
-    if (skip) continue;
-    PetscCall(PetscStrlcat(msg, " -", sizeof(msg)));
-    PetscCall(PetscStrlcat(msg, names[i], sizeof(msg)));
-  }
-  PetscCall(PetscOptionsLeftRestore(NULL, &N, &names, &values));
-  PetscCheck(!msg[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "unknown option(s):%s (see -help)", msg);
-  PetscFunctionReturn(0);
-}
 
 static PetscErrorCode generate(const char *kind, PnPack *pack, char *out, size_t outlen)
 {
@@ -86,7 +62,7 @@ static PetscErrorCode permeability(PnPack *pack, const char *source, const char 
     PetscCall(PnNetworkDestroy(&net));
     PetscFunctionReturn(0);
   }
-  PetscCall(check_unused_options(PETSC_FALSE));
+  PetscCall(PnCheckUnusedOptions(PETSC_FALSE));
   PetscCall(PetscTime(&w0));
   PetscCall(PnNetworkSetUp(net));
   PetscCall(PetscTime(&w1));
@@ -144,7 +120,7 @@ static PetscErrorCode run(const char *command, const char *arg)
     PetscCall(PetscOptionsHasHelp(NULL, &helped));
     if (!helped) {
       PetscCheck(out[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "porenet gen: give the output file with -gen_out FILE");
-      PetscCall(check_unused_options(PETSC_FALSE));
+      PetscCall(PnCheckUnusedOptions(PETSC_FALSE));
       PetscCall(PnPackWrite(out, &pack, NULL));
       PetscCall(PetscPrintf(PETSC_COMM_SELF, "wrote %s: %" PetscInt_FMT " disks\n", out, pack.n));
     }
@@ -158,7 +134,7 @@ static PetscErrorCode run(const char *command, const char *arg)
     PetscCall(permeability(&pack, "built-in random pack (-gen_n, -gen_rmin, -gen_rmax, -gen_phi, -gen_seed)", h5));
   }
   PetscCall(PnPackFree(&pack));
-  PetscCall(check_unused_options(PETSC_TRUE));
+  PetscCall(PnCheckUnusedOptions(PETSC_TRUE));
   PetscFunctionReturn(0);
 }
 

@@ -207,26 +207,27 @@ PetscErrorCode PnPackSquare(double radius, double gap, PetscInt rows, PetscInt c
 /* One Gauss-Seidel sweep over overlapping pairs: both disks of a pair move
  * apart by half their overlap at once (a projected descent on the total
  * squared overlap), walls clamp. Returns the worst overlap seen. */
-static double relax_sweep(PnPack *pack, double L, PetscInt nc, PetscInt *head, PetscInt *next, PetscInt sweep)
+static double relax_sweep(PnPack *pack, double Lx, double Ly, PetscInt ncx, PetscInt ncy, PetscInt *head, PetscInt *next, PetscInt sweep)
 {
-  const double cell  = L / nc;
+  const double cellx = Lx / ncx, celly = Ly / ncy;
+  const PetscInt nc = ncx * ncy;
   double       worst = 0;
-  for (PetscInt c = 0; c < nc * nc; c++) head[c] = -1;
+  for (PetscInt c = 0; c < nc; c++) head[c] = -1;
   for (PetscInt i = 0; i < pack->n; i++) {
-    PetscInt cx = PetscMin(nc - 1, (PetscInt)(pack->disk[i].x / cell)), cy = PetscMin(nc - 1, (PetscInt)(pack->disk[i].y / cell));
-    next[i]            = head[cy * nc + cx];
-    head[cy * nc + cx] = i;
+    PetscInt cx = PetscMin(ncx - 1, (PetscInt)(pack->disk[i].x / cellx)), cy = PetscMin(ncy - 1, (PetscInt)(pack->disk[i].y / celly));
+    next[i]             = head[cy * ncx + cx];
+    head[cy * ncx + cx] = i;
   }
   /* A Gauss-Seidel sweep in one fixed order pushes disks along it and leaves
    * an anisotropic pack (k_y / k_x = 2.7 at phi = 0.8, 1e5 disks); cycling
    * through row- and column-major, forward and backward, does not. */
-  for (PetscInt k = 0; k < nc * nc; k++) {
-    const PetscInt kk = (sweep & 2) ? nc * nc - 1 - k : k;
-    const PetscInt cy = (sweep & 1) ? kk % nc : kk / nc, cx = (sweep & 1) ? kk / nc : kk % nc;
-      for (PetscInt i = head[cy * nc + cx]; i >= 0; i = next[i])
-        for (PetscInt ny = PetscMax(0, cy - 1); ny <= PetscMin(nc - 1, cy + 1); ny++)
-          for (PetscInt nx = PetscMax(0, cx - 1); nx <= PetscMin(nc - 1, cx + 1); nx++)
-            for (PetscInt j = head[ny * nc + nx]; j >= 0; j = next[j]) {
+  for (PetscInt k = 0; k < nc; k++) {
+    const PetscInt kk = (sweep & 2) ? nc - 1 - k : k;
+    const PetscInt cy = (sweep & 1) ? kk % ncy : kk / ncx, cx = (sweep & 1) ? kk / ncy : kk % ncx;
+      for (PetscInt i = head[cy * ncx + cx]; i >= 0; i = next[i])
+        for (PetscInt ny = PetscMax(0, cy - 1); ny <= PetscMin(ncy - 1, cy + 1); ny++)
+          for (PetscInt nx = PetscMax(0, cx - 1); nx <= PetscMin(ncx - 1, cx + 1); nx++)
+            for (PetscInt j = head[ny * ncx + nx]; j >= 0; j = next[j]) {
               PnDisk *a = &pack->disk[i], *b = &pack->disk[j];
               double  ra = a->r, rb = b->r, ex, ey, d, overlap;
               if (j <= i) continue;
@@ -237,10 +238,10 @@ static double relax_sweep(PnPack *pack, double L, PetscInt nc, PetscInt *head, P
               if (overlap <= 0) continue;
               worst = PetscMax(worst, overlap);
               if (d == 0) { ex = 1; ey = 0; d = 1; } /* coincident centres: any direction separates them */
-              a->x = PetscMin(L - ra, PetscMax(ra, a->x - 0.5 * overlap * ex / d));
-              a->y = PetscMin(L - ra, PetscMax(ra, a->y - 0.5 * overlap * ey / d));
-              b->x = PetscMin(L - rb, PetscMax(rb, b->x + 0.5 * overlap * ex / d));
-              b->y = PetscMin(L - rb, PetscMax(rb, b->y + 0.5 * overlap * ey / d));
+              a->x = PetscMin(Lx - ra, PetscMax(ra, a->x - 0.5 * overlap * ex / d));
+              a->y = PetscMin(Ly - ra, PetscMax(ra, a->y - 0.5 * overlap * ey / d));
+              b->x = PetscMin(Lx - rb, PetscMax(rb, b->x + 0.5 * overlap * ex / d));
+              b->y = PetscMin(Ly - rb, PetscMax(rb, b->y + 0.5 * overlap * ey / d));
             }
   }
   return worst;
@@ -248,15 +249,21 @@ static double relax_sweep(PnPack *pack, double L, PetscInt nc, PetscInt *head, P
 
 PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, unsigned long seed, double relax_tol, PnPack *pack)
 {
+  return PnPackRandomRect(n, rmin, rmax, phi, 1.0, seed, relax_tol, pack);
+}
+
+PetscErrorCode PnPackRandomRect(PetscInt n, double rmin, double rmax, double phi, double aspect, unsigned long seed, double relax_tol, PnPack *pack)
+{
   gsl_rng  *rng;
-  double    area = 0, L, worst = 0;
-  PetscInt  nc, *head, *next, sweep;
+  double    area = 0, Lx, Ly, worst = 0;
+  PetscInt  ncx, ncy, *head, *next, sweep;
   const int max_sweeps = 20000;
 
   PetscFunctionBeginUser;
   PetscCheck(n > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "random pack needs n > 0");
   PetscCheck(rmin > 0 && rmax >= rmin, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "random pack needs 0 < rmin <= rmax");
   PetscCheck(phi > 0 && phi < 0.84, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "packing fraction %g must be in (0, 0.84)", phi);
+  PetscCheck(aspect > 0 && PetscIsNormalReal(aspect), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "box aspect ratio %g must be positive", aspect);
   PetscCall(PetscMemzero(pack, sizeof(*pack)));
   pack->n = n;
   PetscCall(PetscMalloc1(n, &pack->disk));
@@ -266,21 +273,25 @@ PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, un
     pack->disk[i].r = rmin + (rmax - rmin) * gsl_rng_uniform(rng);
     area += M_PI * pack->disk[i].r * pack->disk[i].r;
   }
-  L = sqrt(area / phi);
+  Lx = sqrt(area / (phi * aspect));
+  Ly = aspect * Lx;
+  PetscCheck(Lx > 2 * rmax && Ly > 2 * rmax, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "random pack: a %g x %g box cannot hold a disk of radius %g", Lx, Ly, rmax);
   for (PetscInt i = 0; i < n; i++) {
     const double r  = pack->disk[i].r;
-    pack->disk[i].x = r + (L - 2 * r) * gsl_rng_uniform(rng);
-    pack->disk[i].y = r + (L - 2 * r) * gsl_rng_uniform(rng);
+    pack->disk[i].x = r + (Lx - 2 * r) * gsl_rng_uniform(rng);
+    pack->disk[i].y = r + (Ly - 2 * r) * gsl_rng_uniform(rng);
   }
   gsl_rng_free(rng);
   pack->has_box = PETSC_TRUE;
   pack->box[0] = pack->box[2] = 0;
-  pack->box[1] = pack->box[3] = L;
+  pack->box[1] = Lx;
+  pack->box[3] = Ly;
 
-  nc = PetscMax(1, (PetscInt)(L / (2 * rmax)));
-  PetscCall(PetscMalloc2(nc * nc, &head, n, &next));
+  ncx = PetscMax(1, (PetscInt)(Lx / (2 * rmax)));
+  ncy = PetscMax(1, (PetscInt)(Ly / (2 * rmax)));
+  PetscCall(PetscMalloc2(ncx * ncy, &head, n, &next));
   for (sweep = 0; sweep < max_sweeps; sweep++)
-    if ((worst = relax_sweep(pack, L, nc, head, next, sweep)) <= relax_tol * rmin) break;
+    if ((worst = relax_sweep(pack, Lx, Ly, ncx, ncy, head, next, sweep)) <= relax_tol * rmin) break;
   /* An affine expansion by 1 / (1 - eps) with eps = worst / (2 rmin) removes
    * every remaining overlap exactly and keeps the radii. */
   if (sweep < max_sweeps && worst > 0) {
@@ -289,7 +300,8 @@ PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, un
       pack->disk[i].x *= grow;
       pack->disk[i].y *= grow;
     }
-    pack->box[1] = pack->box[3] = L * grow;
+    pack->box[1] = Lx * grow;
+    pack->box[3] = Ly * grow;
   }
   PetscCall(PetscFree2(head, next));
   PetscCall(PetscInfo(NULL, "random pack: %" PetscInt_FMT " disks relaxed in %" PetscInt_FMT " sweeps\n", n, sweep));

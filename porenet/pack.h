@@ -39,6 +39,9 @@ PetscErrorCode PnPackSquare(double radius, double gap, PetscInt rows, PetscInt c
  * fraction is phi (1 - relax_tol / 2)^2 or more. */
 PetscErrorCode PnPackRandom(PetscInt n, double rmin, double rmax, double phi, unsigned long seed,
                             double relax_tol, PnPack *pack);
+/* The same in a box of height / width = aspect. */
+PetscErrorCode PnPackRandomRect(PetscInt n, double rmin, double rmax, double phi, double aspect,
+                                unsigned long seed, double relax_tol, PnPack *pack);
 
 /* Z-order (Morton) key of a point in a box: sorting by it keeps neighbours
  * close in memory, which the pore network's loops and solvers rely on. */
