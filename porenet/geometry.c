@@ -38,6 +38,69 @@ PetscErrorCode PnNetworkRefreshConductances(PnNetwork net)
   PetscFunctionReturn(0);
 }
 
+/* Force per unit p h of a pressure on the arc of a disk of radius r from
+ * direction v1 counter-clockwise to v2: -r times the integral of the
+ * outward normal. */
+static void arc_force(double r, const double v1[2], const double v2[2], double *f)
+{
+  f[0] = -r * (v2[1] - v1[1]);
+  f[1] = -r * (v1[0] - v2[0]);
+}
+
+/* The direction half-way counter-clockwise from v1 to v2. */
+static void ccw_bisector(const double v1[2], const double v2[2], double *m)
+{
+  double phi = PetscAtan2Real(v1[0] * v2[1] - v1[1] * v2[0], v1[0] * v2[0] + v1[1] * v2[1]);
+  if (phi <= 0) phi += 2 * PETSC_PI;
+  m[0] = PetscCosReal(0.5 * phi) * v1[0] - PetscSinReal(0.5 * phi) * v1[1];
+  m[1] = PetscSinReal(0.5 * phi) * v1[0] + PetscCosReal(0.5 * phi) * v1[1];
+}
+
+/* The outer arcs of boundary grains, which no cell covers, face the fluid
+ * between the hull and the box side (at the side's pressure, or at the
+ * hull pore's when the side is closed). Each boundary grain's outer arc,
+ * from its incoming to its outgoing hull edge, is split at its bisector
+ * between the two hull throats, so that a uniform pressure loads every
+ * grain, boundary grains included, with zero net force. Where the hull
+ * does not pass through a grain exactly once (a pinched boundary), the
+ * quarter circle on the outer side of each edge stands in. */
+static void exterior_forces(PnNetwork net)
+{
+  for (PetscInt t = 0; t < net->nthroat; t++)
+    if (net->throat[t].q < 0) net->hull_in[net->throat[t].b] = net->hull_out[net->throat[t].a] = -1;
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    if (th->q >= 0) continue;
+    net->hull_out[th->a] = net->hull_out[th->a] == -1 ? t : -2;
+    net->hull_in[th->b]  = net->hull_in[th->b] == -1 ? t : -2;
+  }
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    const double    u[2] = {net->throat_dir[2 * t], net->throat_dir[2 * t + 1]}, back[2] = {-u[0], -u[1]};
+    double          m[2], *fa = &net->exterior_force[4 * t], *fb = &net->exterior_force[4 * t + 2];
+    PetscInt        other;
+    if (th->q >= 0) continue;
+    /* grain a: outer arc from its incoming hull edge (towards c) ccw to u */
+    if ((other = net->hull_in[th->a]) >= 0) {
+      const double toc[2] = {-net->throat_dir[2 * other], -net->throat_dir[2 * other + 1]};
+      ccw_bisector(toc, u, m);
+    } else {
+      m[0] = u[1];
+      m[1] = -u[0];
+    }
+    arc_force(net->grain[th->a].r, m, u, fa);
+    /* grain b: outer arc from the reverse edge (towards a) ccw to its outgoing hull edge */
+    if ((other = net->hull_out[th->b]) >= 0) {
+      const double tod[2] = {net->throat_dir[2 * other], net->throat_dir[2 * other + 1]};
+      ccw_bisector(back, tod, m);
+    } else {
+      m[0] = -back[1];
+      m[1] = back[0];
+    }
+    arc_force(net->grain[th->b].r, back, m, fb);
+  }
+}
+
 PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
 {
   const double min_length = 1e-2 * net->r_mean, min_area = 1e-6 * net->r_mean * net->r_mean;
@@ -78,6 +141,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     net->pore_node[2 * p + 1] = ny / m;
     net->pore_area[p]         = 0.5 * area2 - sectors;
   }
+  exterior_forces(net);
   /* Overlapping neighbours: both sectors covered the half-lens inside the
    * cell, so it was subtracted twice. */
   for (PetscInt t = 0; t < net->nthroat; t++) {

@@ -64,6 +64,7 @@ static PetscErrorCode free_geometry(PnNetwork net)
   PetscCall(PetscFree3(net->pore_area, net->pore_volume, net->pore_node));
   PetscCall(PetscFree4(net->throat_gap, net->throat_length, net->throat_cond, net->throat_dir));
   PetscCall(PetscFree(net->corner_force));
+  PetscCall(PetscFree3(net->exterior_force, net->hull_in, net->hull_out));
   PetscFunctionReturn(0);
 }
 
@@ -74,6 +75,7 @@ static PetscErrorCode alloc_geometry(PnNetwork net)
   PetscCall(PetscMalloc4(net->nthroat + 1, &net->throat_gap, net->nthroat + 1, &net->throat_length, net->nthroat + 1, &net->throat_cond,
                          2 * net->nthroat + 1, &net->throat_dir));
   PetscCall(PetscMalloc1(2 * net->ncorner + 1, &net->corner_force));
+  PetscCall(PetscMalloc3(4 * net->nthroat + 1, &net->exterior_force, net->ngrain + 1, &net->hull_in, net->ngrain + 1, &net->hull_out));
   PetscFunctionReturn(0);
 }
 
@@ -230,6 +232,14 @@ PetscErrorCode PnNetworkSetFluid(PnNetwork net, double viscosity, double bulk_mo
   net->mu = viscosity;
   net->Kf = bulk_modulus;
   PetscCall(apply_parameters(net));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetFluid(PnNetwork net, double *viscosity, double *bulk_modulus)
+{
+  PetscFunctionBeginUser;
+  if (viscosity) *viscosity = net->mu;
+  if (bulk_modulus) *bulk_modulus = net->Kf;
   PetscFunctionReturn(0);
 }
 
@@ -676,6 +686,13 @@ PetscErrorCode PnNetworkGetPoreVolumes(PnNetwork net, const double **volume)
 {
   PetscFunctionBeginUser;
   *volume = net->pore_volume;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetPoreNodes(PnNetwork net, const double **xy)
+{
+  PetscFunctionBeginUser;
+  *xy = net->pore_node;
   PetscFunctionReturn(0);
 }
 

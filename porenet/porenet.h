@@ -53,6 +53,7 @@ PetscErrorCode PnNetworkSetBonds(PnNetwork net, PetscInt n, const PnBond *bonds)
 PetscErrorCode PnNetworkSetBondStates(PnNetwork net, const PetscBool *intact);
 PetscErrorCode PnNetworkSetThickness(PnNetwork net, double h);
 PetscErrorCode PnNetworkSetFluid(PnNetwork net, double viscosity, double bulk_modulus);
+PetscErrorCode PnNetworkGetFluid(PnNetwork net, double *viscosity, double *bulk_modulus);
 PetscErrorCode PnNetworkSetConductanceModel(PnNetwork net, const char *name);
 /* -porenet_* options; also the KSP's -ksp_* and -pc_* options. */
 PetscErrorCode PnNetworkSetFromOptions(PnNetwork net);
@@ -79,6 +80,8 @@ PetscErrorCode PnNetworkGetSizes(PnNetwork net, PetscInt *npores, PetscInt *nthr
 PetscErrorCode PnNetworkGetPressures(PnNetwork net, const double **p);
 PetscErrorCode PnNetworkSetPressures(PnNetwork net, const double *p);
 PetscErrorCode PnNetworkGetPoreVolumes(PnNetwork net, const double **volume);
+/* Node (pressure point) of every pore: xy[2*i], xy[2*i+1] (m). */
+PetscErrorCode PnNetworkGetPoreNodes(PnNetwork net, const double **xy);
 /* Volumetric inflow (m^3/s, into the network) through one box side. */
 PetscErrorCode PnNetworkGetBoundaryInflow(PnNetwork net, PnSide side, double *inflow);
 /* Force of the pore pressures on every grain: f[2*i], f[2*i+1] (N). */

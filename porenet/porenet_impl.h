@@ -43,6 +43,8 @@ struct _p_PnNetwork {
   double *throat_gap, *throat_length, *throat_cond;
   double *throat_dir;    /* unit vector a -> b, 2 per throat */
   double *corner_force;  /* force per unit p h on the corner's grain, 2 per corner */
+  double *exterior_force; /* hull throat: force per unit p h on its grains' outer arcs, a then b, 4 per throat */
+  PetscInt *hull_in, *hull_out; /* scratch, per grain: the hull throat ending / starting there */
   double  r_mean;
 
   /* state */

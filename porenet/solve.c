@@ -391,6 +391,17 @@ PetscErrorCode PnNetworkComputeForces(PnNetwork net, double *f)
       f[2 * g + 1] += ph * net->corner_force[2 * k + 1];
     }
   }
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    const PnSide    side = (PnSide)(-1 - th->q);
+    double          ph;
+    if (th->q >= 0) continue;
+    ph = (net->bc_type[side] == PN_BC_PRESSURE ? net->bc_pressure[side] : net->pressure[th->p]) * net->h;
+    f[2 * th->a] += ph * net->exterior_force[4 * t];
+    f[2 * th->a + 1] += ph * net->exterior_force[4 * t + 1];
+    f[2 * th->b] += ph * net->exterior_force[4 * t + 2];
+    f[2 * th->b + 1] += ph * net->exterior_force[4 * t + 3];
+  }
   PetscCall(PetscLogEventEnd(PN_EVENT_FORCES, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

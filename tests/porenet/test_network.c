@@ -63,39 +63,40 @@ static void overlap_correction(void **state)
   OK(PnNetworkDestroy(&net));
 }
 
-/* Uniform pressure: the arcs around an interior grain close, so the net
- * force is zero to round-off (relative to p h r). */
+/* Uniform pressure: the arcs around every grain close, the outer arcs of
+ * boundary grains included (they face the fluid between hull and box side
+ * at the side's pressure, or the hull pore's when the side is closed), so
+ * the net force is zero to round-off (relative to p h r): with closed sides
+ * and with every side held at the same pressure. */
 static void uniform_pressure_zero_force(void **state)
 {
   PnPack    pack;
   PnNetwork net;
-  double   *f, *p, worst = 0, scale;
-  PetscBool *hull;
+  double   *f, *p, scale;
   (void)state;
   OK(PnPackRandom(3000, 0.5e-4, 1e-4, 0.78, 7, 0.02, &pack));
   net = network_on(&pack);
   OK(PnNetworkSetUp(net));
-  OK(PetscMalloc3(2 * pack.n, &f, net->npore, &p, pack.n, &hull));
+  OK(PetscMalloc2(2 * pack.n, &f, net->npore, &p));
   for (PetscInt i = 0; i < net->npore; i++) p[i] = 1.0e5;
   OK(PnNetworkSetPressures(net, p));
-  OK(PnNetworkComputeForces(net, f));
-  /* grains on a hull throat, and grains in no cell, are not interior */
-  for (PetscInt i = 0; i < pack.n; i++) hull[i] = PETSC_TRUE;
-  for (PetscInt k = 0; k < net->ncorner; k++) hull[net->cell_grain[k]] = PETSC_FALSE;
-  for (PetscInt t = 0; t < net->nthroat; t++)
-    if (net->throat[t].q < 0) hull[net->throat[t].a] = hull[net->throat[t].b] = PETSC_TRUE;
-  for (PetscInt i = 0; i < pack.n; i++)
-    if (!hull[i]) worst = PetscMax(worst, hypot(f[2 * i], f[2 * i + 1]));
   scale = 1.0e5 * net->h * 1e-4;
-  print_message("uniform pressure: largest net force on an interior grain %.3g of p h r\n", worst / scale);
-  assert_true(worst < 1e-12 * scale);
-  OK(PetscFree3(f, p, hull));
+  for (int held = 0; held < 2; held++) {
+    double worst = 0;
+    for (int s = 0; s < PN_NSIDES && held; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 1.0e5));
+    OK(PnNetworkComputeForces(net, f));
+    for (PetscInt i = 0; i < pack.n; i++) worst = PetscMax(worst, hypot(f[2 * i], f[2 * i + 1]));
+    print_message("uniform pressure, sides %s: largest net force on a grain %.3g of p h r\n", held ? "held at p" : "closed", worst / scale);
+    assert_true(worst < 1e-12 * scale);
+  }
+  OK(PetscFree2(f, p));
   OK(PnNetworkDestroy(&net));
   OK(PnPackFree(&pack));
 }
 
 /* A grain at the edge of one pore gets F = p h 2 r sin(theta/2) toward its
- * centre; theta = 60 degrees in an equilateral cell. */
+ * centre; theta = 60 degrees in an equilateral cell. The box sides are held
+ * at zero pressure, so the outer arcs carry none. */
 static void single_pore_force(void **state)
 {
   const double d = 2.5, r = 1.0, p = 3.0, h = 0.5;
@@ -106,6 +107,7 @@ static void single_pore_force(void **state)
   OK(PnNetworkCreate(&net));
   OK(PnNetworkSetDisks(net, 3, disk));
   OK(PnNetworkSetThickness(net, h));
+  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
   OK(PnNetworkSetUp(net));
   OK(PnNetworkSetPressures(net, &press));
   OK(PnNetworkComputeForces(net, f));
