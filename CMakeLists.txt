@@ -20,6 +20,7 @@ pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 enable_testing()
 add_subdirectory(porenet)
+add_subdirectory(coupler)
 if(EXISTS ${CMAKE_SOURCE_DIR}/pqs/CMakeLists.txt)
   add_subdirectory(pqs)
 endif()

@@ -1,0 +1,99 @@
+/* The bond-law table and bond creation at contacts. */
+#include <math.h>
+#include <string.h>
+
+#include "bond.h"
+
+static const DpBondLaw *const laws[] = {&DpBondLawLinearBrittle};
+
+PetscErrorCode DpBondLawFind(const char *name, const DpBondLaw **law)
+{
+  PetscFunctionBeginUser;
+  for (size_t i = 0; i < sizeof(laws) / sizeof(laws[0]); i++)
+    if (!strcmp(laws[i]->name, name)) {
+      *law = laws[i];
+      PetscFunctionReturn(0);
+    }
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown bond law '%s' (known: %s)", name, DpBondLawNames());
+}
+
+const char *DpBondLawNames(void)
+{
+  static char names[256];
+  names[0] = 0;
+  for (size_t i = 0; i < sizeof(laws) / sizeof(laws[0]); i++) {
+    if (i) strncat(names, ", ", sizeof(names) - strlen(names) - 1);
+    strncat(names, laws[i]->name, sizeof(names) - strlen(names) - 1);
+  }
+  return names;
+}
+
+void DpBondPack(const DpBond *b, double *buf)
+{
+  buf[0] = b->fs;
+  buf[1] = b->moment;
+  buf[2] = b->broken * 4 + b->broke_mode;
+}
+
+void DpBondUnpack(const double *buf, DpBond *b)
+{
+  const int code = (int)buf[2];
+  b->fs          = buf[0];
+  b->moment      = buf[1];
+  b->broken      = code / 4;
+  b->broke_mode  = code % 4;
+}
+
+PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double lambda, double h, PetscInt *nbond, DpBond **bonds)
+{
+  double   lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {PETSC_MIN_REAL, PETSC_MIN_REAL}, rmax = 0, cell;
+  PetscInt nx, ny, *head, *next, cap = 4 * n + 16, nb = 0;
+  DpBond  *b;
+
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < n; i++) {
+    for (int d = 0; d < 2; d++) {
+      lo[d] = PetscMin(lo[d], xy[2 * i + d]);
+      hi[d] = PetscMax(hi[d], xy[2 * i + d]);
+    }
+    rmax = PetscMax(rmax, r[i]);
+  }
+  cell = 2 * rmax + gap_tol;
+  nx   = n ? (PetscInt)((hi[0] - lo[0]) / cell) + 1 : 1;
+  ny   = n ? (PetscInt)((hi[1] - lo[1]) / cell) + 1 : 1;
+  PetscCall(PetscMalloc2(nx * ny, &head, n, &next));
+  PetscCall(PetscMalloc1(cap, &b));
+  for (PetscInt c = 0; c < nx * ny; c++) head[c] = -1;
+  for (PetscInt i = 0; i < n; i++) {
+    PetscInt c = (PetscInt)((xy[2 * i + 1] - lo[1]) / cell) * nx + (PetscInt)((xy[2 * i] - lo[0]) / cell);
+    next[i]    = head[c];
+    head[c]    = i;
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    PetscInt cx = (PetscInt)((xy[2 * i] - lo[0]) / cell), cy = (PetscInt)((xy[2 * i + 1] - lo[1]) / cell);
+    for (PetscInt jy = PetscMax(0, cy - 1); jy <= PetscMin(ny - 1, cy + 1); jy++)
+      for (PetscInt jx = PetscMax(0, cx - 1); jx <= PetscMin(nx - 1, cx + 1); jx++)
+        for (PetscInt j = head[jy * nx + jx]; j >= 0; j = next[j]) {
+          double dx = xy[2 * j] - xy[2 * i], dy = xy[2 * j + 1] - xy[2 * i + 1], L;
+          if (j <= i) continue;
+          L = sqrt(dx * dx + dy * dy);
+          if (L - r[i] - r[j] > gap_tol) continue;
+          if (nb == cap) {
+            DpBond *grown;
+            PetscCall(PetscMalloc1(2 * cap, &grown));
+            PetscCall(PetscArraycpy(grown, b, nb));
+            PetscCall(PetscFree(b));
+            b = grown;
+            cap *= 2;
+          }
+          {
+            const double R = lambda * PetscMin(r[i], r[j]);
+            b[nb++]        = (DpBond){.a = (int)i, .b = (int)j, .L0 = L, .area = 2 * R * h, .inertia = h * pow(2 * R, 3) / 12, .radius = R};
+          }
+        }
+  }
+  PetscCall(PetscFree2(head, next));
+  *nbond = nb;
+  *bonds = b;
+  PetscFunctionReturn(0);
+}

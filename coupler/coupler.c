@@ -1,0 +1,572 @@
+/* The coupler object: options, the LIGGGHTS instance, sample preparation,
+ * and the per-step callback that carries bonds, walls, damping and the
+ * coupling to the pore network. */
+#include <math.h>
+#include <string.h>
+
+#include <library.h> /* LIGGGHTS C library interface */
+
+#include "coupler_impl.h"
+
+#ifndef DEMPORE_INPUTS_DIR
+#define DEMPORE_INPUTS_DIR "liggghts_inputs"
+#endif
+
+static PetscLogEvent DP_EVENT_DEM, DP_EVENT_BONDS, DP_EVENT_COUPLE;
+
+PetscErrorCode DpCouplerCreate(MPI_Comm comm, DpCoupler *out)
+{
+  DpCoupler dp;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(&dp));
+  dp->comm = comm;
+  PetscCallMPI(MPI_Comm_rank(comm, &dp->rank));
+  PetscCallMPI(MPI_Comm_size(comm, &dp->size));
+  dp->ngrain         = 400;
+  dp->seed           = 1;
+  dp->rmin           = 0.4e-3;
+  dp->rmax           = 0.6e-3;
+  dp->phi0           = 0.75;
+  dp->aspect         = 2;
+  dp->density        = 2650;
+  dp->youngs         = 1e9;
+  dp->poisson        = 0.3;
+  dp->restitution    = 0.3;
+  dp->friction       = 0.5;
+  dp->damping        = 0.7;
+  dp->sigma_v        = 1e5;
+  dp->sigma_h        = 1e5;
+  dp->prep_tol       = 0.02;
+  dp->prep_max_steps = 400000;
+  dp->settle_steps   = 5000;
+  dp->bond_par       = (DpBondParams){.kn = 0, .ks = 0, .sigma_t = 1e6, .tau = 1e6};
+  dp->bond_lambda    = 1;
+  dp->interval       = 10;
+  dp->report_steps   = 1000;
+  dp->scene_steps    = 10000;
+  dp->last_step      = -1;
+  PetscCall(PetscStrncpy(dp->outdir, "dempore_out", sizeof(dp->outdir)));
+  PetscCall(PetscStrncpy(dp->inputs, DEMPORE_INPUTS_DIR, sizeof(dp->inputs)));
+  PetscCall(PetscStrncpy(dp->scene_name, "uniaxial-flow", sizeof(dp->scene_name)));
+  PetscCall(DpBondLawFind("linear-brittle", &dp->bond_law));
+  if (!DP_EVENT_DEM) {
+    PetscClassId id;
+    PetscCall(PetscClassIdRegister("dempore", &id));
+    PetscCall(PetscLogEventRegister("DpDEM", id, &DP_EVENT_DEM));
+    PetscCall(PetscLogEventRegister("DpBondsWalls", id, &DP_EVENT_BONDS));
+    PetscCall(PetscLogEventRegister("DpCouple", id, &DP_EVENT_COUPLE));
+  }
+  *out = dp;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpCouplerDestroy(DpCoupler *pdp)
+{
+  DpCoupler dp = *pdp;
+
+  PetscFunctionBeginUser;
+  if (!dp) PetscFunctionReturn(0);
+  if (dp->lmp) lammps_close(dp->lmp);
+  PetscCall(PnNetworkDestroy(&dp->net));
+  if (dp->csv) fclose(dp->csv);
+  PetscCall(PetscFree(dp->scene_ctx));
+  PetscCall(PetscFree3(dp->radius, dp->pore_force, dp->gather));
+  PetscCall(PetscFree(dp->bond));
+  PetscCall(PetscFree(dp->bond_auth));
+  PetscCall(PetscFree(dp->disk));
+  PetscCall(PetscFree(dp));
+  *pdp = NULL;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
+{
+  char      law[64] = "linear-brittle";
+  PetscBool set;
+
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(dp->comm, NULL, "dempore: bonded DEM (LIGGGHTS) + pore network (porenet)", NULL);
+  PetscCall(PetscOptionsString("-dempore_scene", "Scene to run after preparing the sample", NULL, dp->scene_name, dp->scene_name, sizeof(dp->scene_name), NULL));
+  PetscCall(PetscOptionsString("-dempore_out", "Output directory", NULL, dp->outdir, dp->outdir, sizeof(dp->outdir), NULL));
+  PetscCall(PetscOptionsString("-dempore_inputs", "Directory of the LIGGGHTS input files", NULL, dp->inputs, dp->inputs, sizeof(dp->inputs), NULL));
+  PetscCall(PetscOptionsInt("-dem_grains", "Number of grains", NULL, dp->ngrain, &dp->ngrain, NULL));
+  PetscCall(PetscOptionsInt("-dem_seed", "Seed of the pack generator", NULL, dp->seed, &dp->seed, NULL));
+  PetscCall(PetscOptionsReal("-dem_rmin", "Smallest grain radius (m); radii uniform in [rmin, rmax]", NULL, dp->rmin, &dp->rmin, NULL));
+  PetscCall(PetscOptionsReal("-dem_rmax", "Largest grain radius (m)", NULL, dp->rmax, &dp->rmax, NULL));
+  PetscCall(PetscOptionsReal("-dem_phi0", "Packing fraction of the generated pack before compaction", NULL, dp->phi0, &dp->phi0, NULL));
+  PetscCall(PetscOptionsReal("-dem_aspect", "Sample height / width", NULL, dp->aspect, &dp->aspect, NULL));
+  PetscCall(PetscOptionsReal("-dem_density", "Grain density (kg/m^3)", NULL, dp->density, &dp->density, NULL));
+  PetscCall(PetscOptionsReal("-dem_youngs", "Hertz contact: grain Young's modulus (Pa)", NULL, dp->youngs, &dp->youngs, NULL));
+  PetscCall(PetscOptionsReal("-dem_poisson", "Hertz contact: Poisson ratio", NULL, dp->poisson, &dp->poisson, NULL));
+  PetscCall(PetscOptionsReal("-dem_restitution", "Contact coefficient of restitution", NULL, dp->restitution, &dp->restitution, NULL));
+  PetscCall(PetscOptionsReal("-dem_friction", "Contact friction coefficient", NULL, dp->friction, &dp->friction, NULL));
+  PetscCall(PetscOptionsReal("-dem_damping", "Local (non-viscous) damping coefficient alpha in [0, 1)", NULL, dp->damping, &dp->damping, NULL));
+  PetscCall(PetscOptionsReal("-dem_dt", "DEM time step (s); default 0.2 of the Rayleigh time of the smallest grain, or less for stiff bonds", NULL, dp->dt, &dp->dt, NULL));
+  PetscCall(PetscOptionsReal("-dem_thickness", "Out-of-plane thickness h (m) of the disks for stresses and pore volumes; default the mean diameter", NULL,
+                             dp->thickness, &dp->thickness, NULL));
+  PetscCall(PetscOptionsReal("-dem_sigma_v", "Vertical confining stress (Pa)", NULL, dp->sigma_v, &dp->sigma_v, NULL));
+  PetscCall(PetscOptionsReal("-dem_sigma_h", "Horizontal confining stress (Pa)", NULL, dp->sigma_h, &dp->sigma_h, NULL));
+  PetscCall(PetscOptionsReal("-dem_wall_stiffness", "Wall stiffness k_w (N/m); default 0.5 E r_mean (overlaps of 1 % of r at 100 kPa)", NULL, dp->wall_stiffness, &dp->wall_stiffness, NULL));
+  PetscCall(PetscOptionsReal("-dem_prep_tol", "Compaction ends when every wall stress is within this fraction of its target", NULL, dp->prep_tol, &dp->prep_tol, NULL));
+  PetscCall(PetscOptionsInt("-dem_prep_max_steps", "Compaction: give up after this many DEM steps", NULL, dp->prep_max_steps, &dp->prep_max_steps, NULL));
+  PetscCall(PetscOptionsInt("-dem_settle_steps", "DEM steps after bonding, before the scene", NULL, dp->settle_steps, &dp->settle_steps, NULL));
+  PetscCall(PetscOptionsString("-bond_law", "Bond law", NULL, law, law, sizeof(law), &set));
+  if (set) PetscCall(DpBondLawFind(law, &dp->bond_law));
+  PetscCall(PetscOptionsReal("-bond_kn", "Bond normal stiffness per area (Pa/m); default 0.1 E / (2 r_mean), a cement ten times softer than the grains", NULL, dp->bond_par.kn, &dp->bond_par.kn, NULL));
+  PetscCall(PetscOptionsReal("-bond_ks", "Bond shear stiffness per area (Pa/m); default kn / 2", NULL, dp->bond_par.ks, &dp->bond_par.ks, NULL));
+  PetscCall(PetscOptionsReal("-bond_sigma_t", "Bond tensile strength (Pa); 0 for an unbonded sample", NULL, dp->bond_par.sigma_t, &dp->bond_par.sigma_t, NULL));
+  PetscCall(PetscOptionsReal("-bond_tau", "Bond shear strength (Pa)", NULL, dp->bond_par.tau, &dp->bond_par.tau, NULL));
+  PetscCall(PetscOptionsReal("-bond_lambda", "Bond radius / smaller grain radius", NULL, dp->bond_lambda, &dp->bond_lambda, NULL));
+  PetscCall(PetscOptionsReal("-bond_gap", "Bond every pair closer than this surface gap (m); default 0.02 rmin", NULL, dp->bond_gap_tol, &dp->bond_gap_tol, NULL));
+  PetscCall(PetscOptionsInt("-coupler_interval", "DEM steps per coupling interval", NULL, dp->interval, &dp->interval, NULL));
+  PetscCall(PetscOptionsInt("-coupler_report", "DEM steps per progress line and output frame", NULL, dp->report_steps, &dp->report_steps, NULL));
+  PetscCall(PetscOptionsInt("-coupler_steps", "DEM steps of the scene", NULL, dp->scene_steps, &dp->scene_steps, NULL));
+  PetscOptionsEnd();
+
+  PetscCheck(dp->ngrain >= 2, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_grains %" PetscInt_FMT ": need at least 2", dp->ngrain);
+  PetscCheck(dp->rmin > 0 && dp->rmax >= dp->rmin, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_rmin %g -dem_rmax %g: need 0 < rmin <= rmax", dp->rmin, dp->rmax);
+  PetscCheck(dp->damping >= 0 && dp->damping < 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_damping %g: need 0 <= alpha < 1", dp->damping);
+  PetscCheck(dp->sigma_v > 0 && dp->sigma_h > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_sigma_v %g -dem_sigma_h %g: stresses must be positive", dp->sigma_v,
+             dp->sigma_h);
+  PetscCheck(dp->interval >= 1 && dp->report_steps >= 1 && dp->scene_steps >= 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE,
+             "-coupler_interval, -coupler_report must be >= 1 and -coupler_steps >= 0");
+  PetscCheck(dp->youngs > 0 && dp->density > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_youngs and -dem_density must be positive");
+  {
+    const double rmean = 0.5 * (dp->rmin + dp->rmax), G = dp->youngs / (2 * (1 + dp->poisson));
+    if (dp->thickness <= 0) dp->thickness = 2 * rmean;
+    if (dp->wall_stiffness <= 0) dp->wall_stiffness = 0.5 * dp->youngs * rmean;
+    if (dp->bond_par.kn <= 0) dp->bond_par.kn = 0.1 * dp->youngs / (2 * rmean);
+    if (dp->bond_par.ks <= 0) dp->bond_par.ks = 0.5 * dp->bond_par.kn;
+    if (dp->bond_gap_tol <= 0) dp->bond_gap_tol = 0.02 * dp->rmin;
+    /* The step resolves the Hertz contacts (a fifth of the Rayleigh time) and
+     * the stiffest bond on the lightest grain (60 steps per period). */
+    if (dp->dt <= 0) {
+      const double m_min = dp->density * 4.0 / 3.0 * M_PI * pow(dp->rmin, 3), k_bond = dp->bond_par.kn * 2 * dp->bond_lambda * dp->rmax * dp->thickness;
+      dp->dt = 0.2 * M_PI * dp->rmin * sqrt(dp->density / G) / (0.1631 * dp->poisson + 0.8766);
+      if (dp->bond_par.sigma_t > 0) dp->dt = PetscMin(dp->dt, 0.1 * sqrt(m_min / k_bond));
+    }
+  }
+  /* The network's options are read now, on every rank, so that a typo is
+   * caught before the run; only rank 0 builds and solves the network. */
+  {
+    PetscBool own_h;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-porenet_thickness", &own_h));
+    PetscCheck(!own_h, dp->comm, PETSC_ERR_ARG_WRONG, "dempore sets the pore network's thickness from -dem_thickness; drop -porenet_thickness");
+    PetscCall(PnNetworkCreate(&dp->net));
+    PetscCall(PnNetworkSetFromOptions(dp->net));
+    PetscCall(PnNetworkSetThickness(dp->net, dp->thickness));
+  }
+  PetscCall(DpSceneFind(dp->scene_name, &dp->scene));
+  PetscCall(PetscCalloc(dp->scene->ctx_size ? dp->scene->ctx_size : 1, &dp->scene_ctx));
+  if (dp->scene->set_from_options) PetscCall(dp->scene->set_from_options(dp, dp->scene_ctx));
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------------------------------ */
+/* The per-step callback                                                     */
+
+/* Bond states are replicated on every rank; each rank advances the bonds
+ * whose two grains it holds (owned or ghost) and applies the loads to its
+ * owned grains. Ghost positions and velocities are exact copies, so every
+ * rank holding a bond computes the same state. A rank that starts holding
+ * a bond at a reneighbouring would have a stale copy: there the state is
+ * taken from the rank that owned grain a at the previous step. */
+static PetscErrorCode sync_bonds(DpCoupler dp)
+{
+  double *buf;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscCalloc1(3 * dp->nbond, &buf));
+  for (PetscInt k = 0; k < dp->nbond; k++)
+    if (dp->bond_auth[k]) DpBondPack(&dp->bond[k], &buf[3 * k]);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, buf, (int)(3 * dp->nbond), MPI_DOUBLE, MPI_SUM, dp->comm));
+  for (PetscInt k = 0; k < dp->nbond; k++) DpBondUnpack(&buf[3 * k], &dp->bond[k]);
+  PetscCall(PetscFree(buf));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode step_bonds(DpCoupler dp, const LbAtoms *at, double **fext, double step_dt)
+{
+  PetscInt broken = 0;
+
+  PetscFunctionBeginUser;
+  if (dp->size > 1 && at->neighbor_ago == 0 && step_dt > 0) PetscCall(sync_bonds(dp));
+  for (PetscInt k = 0; k < dp->nbond; k++) {
+    DpBond          *b  = &dp->bond[k];
+    const int        ia = lb_atom_map(dp->lmp, b->a + 1), ib = lb_atom_map(dp->lmp, b->b + 1);
+    DpBondKinematics kin;
+    DpBondLoad       load;
+    dp->bond_auth[k] = ia >= 0 && ia < at->nlocal;
+    if (!b->broken && ia >= 0 && ib >= 0 && (ia < at->nlocal || ib < at->nlocal)) {
+      kin = (DpBondKinematics){.xa = {at->x[ia][0], at->x[ia][1]},
+                               .xb = {at->x[ib][0], at->x[ib][1]},
+                               .va = {at->v[ia][0], at->v[ia][1]},
+                               .vb = {at->v[ib][0], at->v[ib][1]},
+                               .wa = at->omega[ia][2],
+                               .wb = at->omega[ib][2],
+                               .ra = at->radius[ia],
+                               .rb = at->radius[ib]};
+      dp->bond_law->step(&dp->bond_par, b, &kin, step_dt, &load);
+      if (ia < at->nlocal) {
+        fext[ia][0] += load.f[0];
+        fext[ia][1] += load.f[1];
+        at->torque[ia][2] += load.torque_a;
+      }
+      if (ib < at->nlocal) {
+        fext[ib][0] -= load.f[0];
+        fext[ib][1] -= load.f[1];
+        at->torque[ib][2] += load.torque_b;
+      }
+    }
+    broken += b->broken ? 1 : 0;
+  }
+  /* Ranks not holding a bond may not have seen it break yet; the count is
+   * exact after the next sync and on one rank always. */
+  if (dp->size > 1) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &broken, 1, MPIU_INT, MPI_MAX, dp->comm));
+  dp->nbroken = broken;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpCouplerGatherGrains(DpCoupler dp, double *xy)
+{
+  PetscFunctionBeginUser;
+  lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
+  for (PetscInt i = 0; i < dp->ngrain; i++) {
+    xy[2 * i]     = dp->gather[3 * i];
+    xy[2 * i + 1] = dp->gather[3 * i + 1];
+  }
+  PetscFunctionReturn(0);
+}
+
+/* The bonds as porenet sees them: the list once, before set-up; then
+ * their intact flags every coupling. */
+static PetscErrorCode network_bonds(DpCoupler dp, PetscBool first)
+{
+  PetscFunctionBeginUser;
+  if (!dp->nbond) PetscFunctionReturn(0);
+  if (first) {
+    PnBond *pb;
+    PetscCall(PetscMalloc1(dp->nbond, &pb));
+    for (PetscInt k = 0; k < dp->nbond; k++) pb[k] = (PnBond){.a = dp->bond[k].a, .b = dp->bond[k].b, .intact = dp->bond[k].broken ? PETSC_FALSE : PETSC_TRUE};
+    PetscCall(PnNetworkSetBonds(dp->net, dp->nbond, pb));
+    PetscCall(PetscFree(pb));
+  } else {
+    PetscBool *intact;
+    PetscCall(PetscMalloc1(dp->nbond, &intact));
+    for (PetscInt k = 0; k < dp->nbond; k++) intact[k] = dp->bond[k].broken ? PETSC_FALSE : PETSC_TRUE;
+    PetscCall(PnNetworkSetBondStates(dp->net, intact));
+    PetscCall(PetscFree(intact));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Positions -> network -> pressures -> forces, on rank 0; forces to all. */
+static PetscErrorCode couple(DpCoupler dp, PetscBool first)
+{
+  double *xy;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(DP_EVENT_COUPLE, 0, 0, 0, 0));
+  PetscCall(PetscMalloc1(2 * dp->ngrain, &xy));
+  PetscCall(DpCouplerGatherGrains(dp, xy));
+  if (dp->rank == 0) {
+    for (PetscInt i = 0; i < dp->ngrain; i++) dp->disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
+    PetscCall(PnNetworkSetBox(dp->net, dp->walls.pos));
+    if (first) {
+      PetscCall(PnNetworkSetDisks(dp->net, dp->ngrain, dp->disk));
+      PetscCall(network_bonds(dp, PETSC_TRUE));
+      PetscCall(PnNetworkSetUp(dp->net));
+    } else {
+      PetscInt its;
+      PetscCall(PnNetworkUpdate(dp->net, dp->disk, NULL));
+      PetscCall(network_bonds(dp, PETSC_FALSE));
+      PetscCall(PnNetworkSolveTransient(dp->net, dp->interval * dp->dt));
+      PetscCall(PnNetworkGetSolveInfo(dp->net, &its, NULL));
+      dp->timers.ksp_its += its;
+    }
+    PetscCall(PnNetworkComputeForces(dp->net, dp->pore_force));
+  }
+  PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
+  PetscCall(PetscFree(xy));
+  dp->timers.couplings++;
+  PetscCall(PetscLogEventEnd(DP_EVENT_COUPLE, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode step(DpCoupler dp, long ntimestep, double **fext)
+{
+  LbAtoms        at;
+  /* LIGGGHTS calls back once more at the set-up of every `run` for a step
+   * already taken: forces are re-evaluated, histories not advanced. */
+  const PetscBool advance = ntimestep != dp->last_step ? PETSC_TRUE : PETSC_FALSE;
+  PetscLogDouble t0, t1;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  dp->step = ntimestep;
+  lb_get_atoms(dp->lmp, &at);
+  for (int i = 0; i < at.nlocal; i++) fext[i][0] = fext[i][1] = fext[i][2] = 0;
+  PetscCall(PetscLogEventBegin(DP_EVENT_BONDS, 0, 0, 0, 0));
+  PetscCall(step_bonds(dp, &at, fext, advance ? at.dt : 0));
+  PetscCall(DpWallsStep(&dp->walls, dp->comm, advance ? at.dt : 0, at.nlocal, at.x, at.radius, fext));
+  PetscCall(PetscLogEventEnd(DP_EVENT_BONDS, 0, 0, 0, 0));
+  if (dp->flow && advance && (ntimestep - dp->scene_step0) % dp->interval == 0) PetscCall(couple(dp, PETSC_FALSE));
+  if (dp->flow)
+    for (int i = 0; i < at.nlocal; i++) {
+      const int g = at.tag[i] - 1;
+      fext[i][0] += dp->pore_force[2 * g];
+      fext[i][1] += dp->pore_force[2 * g + 1];
+    }
+  /* Local damping (Cundall): -alpha |F| sign(v) per component, on the total
+   * force, so a quasi-static pack comes to rest without viscous drag that
+   * would act like an extra fluid. */
+  if (dp->damping > 0) {
+    double **f = (double **)lammps_extract_atom(dp->lmp, (char *)"f");
+    for (int i = 0; i < at.nlocal; i++) {
+      for (int d = 0; d < 2; d++) {
+        const double F = f[i][d] + fext[i][d];
+        if (at.v[i][d] != 0) fext[i][d] -= dp->damping * fabs(F) * (at.v[i][d] > 0 ? 1 : -1);
+      }
+      if (at.omega[i][2] != 0) at.torque[i][2] -= dp->damping * fabs(at.torque[i][2]) * (at.omega[i][2] > 0 ? 1 : -1);
+    }
+  }
+  dp->last_step = ntimestep;
+  PetscCall(PetscTime(&t1));
+  dp->timers.coupler += t1 - t0;
+  PetscFunctionReturn(0);
+}
+
+static void step_callback(void *ctx, long ntimestep, double **fext)
+{
+  DpCoupler dp = (DpCoupler)ctx;
+  PetscCallAbort(dp->comm, step(dp, ntimestep, fext));
+}
+
+/* ------------------------------------------------------------------------ */
+/* LIGGGHTS                                                                  */
+
+static PetscErrorCode command(DpCoupler dp, const char *fmt, ...)
+{
+  char    cmd[2 * PETSC_MAX_PATH_LEN];
+  va_list ap;
+
+  PetscFunctionBeginUser;
+  va_start(ap, fmt);
+  vsnprintf(cmd, sizeof(cmd), fmt, ap);
+  va_end(ap);
+  lammps_command(dp->lmp, cmd);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n)
+{
+  PetscLogDouble t0, t1;
+
+  PetscFunctionBeginUser;
+  if (n <= 0) PetscFunctionReturn(0);
+  PetscCall(PetscTime(&t0));
+  PetscCall(PetscLogEventBegin(DP_EVENT_DEM, 0, 0, 0, 0));
+  PetscCall(command(dp, "run %" PetscInt_FMT " pre no post no", n));
+  PetscCall(PetscLogEventEnd(DP_EVENT_DEM, 0, 0, 0, 0));
+  PetscCall(PetscTime(&t1));
+  dp->timers.total += t1 - t0;
+  PetscCheck(lammps_get_natoms(dp->lmp) == dp->ngrain, dp->comm, PETSC_ERR_PLIB, "LIGGGHTS lost grains: %d of %" PetscInt_FMT " left",
+             lammps_get_natoms(dp->lmp), dp->ngrain);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode write_data_file(DpCoupler dp, const PnPack *pack, const char *path)
+{
+  FILE        *fp;
+  const double w = pack->box[1] - pack->box[0], hgt = pack->box[3] - pack->box[2];
+
+  PetscFunctionBeginUser;
+  fp = fopen(path, "w");
+  PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
+  /* The LIGGGHTS box leaves room around the walls; a grain reaching its
+   * edge is a lost grain, which ends the run. */
+  fprintf(fp, "dempore grains (SI units)\n\n%" PetscInt_FMT " atoms\n1 atom types\n\n", pack->n);
+  fprintf(fp, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n", pack->box[0] - 0.5 * w, pack->box[1] + 0.5 * w, pack->box[2] - 0.5 * hgt,
+          pack->box[3] + 0.5 * hgt, -dp->rmax, dp->rmax);
+  for (PetscInt i = 0; i < pack->n; i++) fprintf(fp, "%" PetscInt_FMT " 1 %.17g %.17g %.17g %.17g 0\n", i + 1, 2 * pack->disk[i].r, dp->density, pack->disk[i].x, pack->disk[i].y);
+  PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "error writing %s", path);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode open_liggghts(DpCoupler dp, const char *datafile)
+{
+  char  logfile[PETSC_MAX_PATH_LEN], input[PETSC_MAX_PATH_LEN];
+  char *argv[] = {(char *)"dempore", (char *)"-screen", (char *)"none", (char *)"-log", logfile};
+  int   rc;
+  FILE *fp;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscSNPrintf(logfile, sizeof(logfile), "%s/liggghts.log", dp->outdir));
+  PetscCall(PetscSNPrintf(input, sizeof(input), "%s/sample.in", dp->inputs));
+  fp = fopen(input, "r");
+  PetscCheck(fp, dp->comm, PETSC_ERR_FILE_OPEN, "cannot read the LIGGGHTS input %s (set -dempore_inputs)", input);
+  fclose(fp);
+  lammps_open(5, argv, dp->comm, &dp->lmp);
+  PetscCall(command(dp, "variable datafile string %s", datafile));
+  PetscCall(command(dp, "variable youngs equal %.17g", dp->youngs));
+  PetscCall(command(dp, "variable poisson equal %.17g", dp->poisson));
+  PetscCall(command(dp, "variable restitution equal %.17g", dp->restitution));
+  PetscCall(command(dp, "variable friction equal %.17g", dp->friction));
+  PetscCall(command(dp, "variable dt equal %.17g", dp->dt));
+  PetscCall(command(dp, "variable skin equal %.17g", 0.2 * dp->rmax));
+  lammps_file(dp->lmp, input);
+  rc = lb_set_callback(dp->lmp, "coupler", step_callback, dp);
+  PetscCheck(rc == 0, dp->comm, PETSC_ERR_ARG_WRONG, "%s must define `fix coupler all external pf/callback 1 1` (error %d)", input, rc);
+  PetscFunctionReturn(0);
+}
+
+static double solid_fraction(DpCoupler dp)
+{
+  double a = 0;
+  for (PetscInt i = 0; i < dp->ngrain; i++) a += M_PI * dp->radius[i] * dp->radius[i];
+  return a / ((dp->walls.pos[1] - dp->walls.pos[0]) * (dp->walls.pos[3] - dp->walls.pos[2]));
+}
+
+static PetscErrorCode report_prep(DpCoupler dp, const char *phase, PetscInt steps)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscPrintf(dp->comm, "%-8s step %8ld  phi %.4f  sigma_xx %9.4g %9.4g  sigma_yy %9.4g %9.4g Pa  box %.4g x %.4g mm  %" PetscInt_FMT " steps\n", phase, dp->step,
+                        solid_fraction(dp), DpWallsStress(&dp->walls, PN_SIDE_XMIN), DpWallsStress(&dp->walls, PN_SIDE_XMAX), DpWallsStress(&dp->walls, PN_SIDE_YMIN),
+                        DpWallsStress(&dp->walls, PN_SIDE_YMAX), 1e3 * (dp->walls.pos[1] - dp->walls.pos[0]), 1e3 * (dp->walls.pos[3] - dp->walls.pos[2]),
+                        steps));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpCouplerPrepare(DpCoupler dp)
+{
+  PnPack   pack;
+  double   box[4];
+  char     datafile[PETSC_MAX_PATH_LEN];
+  double  *xy;
+  PetscInt steps = 0;
+  double   creep;
+  const PetscInt chunk = 2000;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscSNPrintf(datafile, sizeof(datafile), "%s/grains.data", dp->outdir));
+  if (dp->rank == 0) {
+    PetscCall(PetscMkdir(dp->outdir));
+    PetscCall(PnPackRandomRect(dp->ngrain, dp->rmin, dp->rmax, dp->phi0, dp->aspect, (unsigned long)dp->seed, 0.02, &pack));
+    PetscCall(write_data_file(dp, &pack, datafile));
+  } else PetscCall(PetscMemzero(&pack, sizeof(pack)));
+  PetscCall(PetscArraycpy(box, pack.box, 4));
+  PetscCallMPI(MPI_Bcast(box, 4, MPI_DOUBLE, 0, dp->comm));
+  PetscCall(PetscMalloc3(dp->ngrain, &dp->radius, 2 * dp->ngrain, &dp->pore_force, 3 * dp->ngrain, &dp->gather));
+  PetscCall(PetscArrayzero(dp->pore_force, 2 * dp->ngrain));
+  if (dp->rank == 0)
+    for (PetscInt i = 0; i < dp->ngrain; i++) dp->radius[i] = pack.disk[i].r;
+  PetscCallMPI(MPI_Bcast(dp->radius, (int)dp->ngrain, MPI_DOUBLE, 0, dp->comm));
+  PetscCall(PnPackFree(&pack));
+
+  PetscCall(PetscPrintf(dp->comm, "dempore: %" PetscInt_FMT " grains, r %g-%g mm, h %g mm, E %g Pa, dt %g s, %d rank(s); LIGGGHTS log in %s/liggghts.log\n", dp->ngrain,
+                        1e3 * dp->rmin, 1e3 * dp->rmax, 1e3 * dp->thickness, dp->youngs, dp->dt, dp->size, dp->outdir));
+  PetscCall(open_liggghts(dp, datafile));
+
+  /* Compaction: all four walls stress-controlled to the confining stresses. */
+  dp->walls = (DpWalls){.stiffness = dp->wall_stiffness, .damping = dp->damping, .thickness = dp->thickness};
+  PetscCall(PetscArraycpy(dp->walls.pos, box, 4));
+  for (int s = 0; s < PN_NSIDES; s++) {
+    const double rmean = 0.5 * (dp->rmin + dp->rmax);
+    dp->walls.control[s] = DP_WALL_STRESS;
+    dp->walls.target[s]  = s < 2 ? dp->sigma_h : dp->sigma_v;
+    dp->walls.mass[s]    = dp->density * 4.0 / 3.0 * M_PI * pow(rmean, 3) * DpWallsLength(&dp->walls, (PnSide)s) / (2 * rmean);
+  }
+  /* Done when the stresses are on target and the pack has stopped creeping
+   * (the servo holds the stresses while grains still rearrange). */
+  do {
+    const double area = (dp->walls.pos[1] - dp->walls.pos[0]) * (dp->walls.pos[3] - dp->walls.pos[2]);
+    PetscCall(DpCouplerRunSteps(dp, chunk));
+    steps += chunk;
+    creep = fabs((dp->walls.pos[1] - dp->walls.pos[0]) * (dp->walls.pos[3] - dp->walls.pos[2]) / area - 1);
+    PetscCall(report_prep(dp, "compact", steps));
+  } while ((DpWallsStressError(&dp->walls) > dp->prep_tol || creep > 1e-2 * dp->prep_tol) && steps < dp->prep_max_steps);
+  PetscCheck(steps < dp->prep_max_steps, dp->comm, PETSC_ERR_NOT_CONVERGED,
+             "compaction did not settle at the confining stresses (within %g, area creep %g per %" PetscInt_FMT " steps) in %" PetscInt_FMT " steps (-dem_prep_max_steps)",
+             dp->prep_tol, creep, chunk, dp->prep_max_steps);
+
+  /* Bonds at the contacts of the compacted pack, stress free as made. */
+  if (dp->bond_par.sigma_t > 0) {
+    PetscCall(PetscMalloc1(2 * dp->ngrain, &xy));
+    PetscCall(DpCouplerGatherGrains(dp, xy));
+    PetscCall(DpBondsAtContacts(dp->ngrain, xy, dp->radius, dp->bond_gap_tol, dp->bond_lambda, dp->thickness, &dp->nbond, &dp->bond));
+    PetscCall(PetscFree(xy));
+    PetscCall(PetscCalloc1(dp->nbond, &dp->bond_auth));
+  }
+  PetscCall(DpCouplerRunSteps(dp, dp->settle_steps));
+  PetscCall(report_prep(dp, "bonded", dp->settle_steps));
+  PetscCall(PetscPrintf(dp->comm, "dempore: %" PetscInt_FMT " bonds (%.2f per grain), %" PetscInt_FMT " broken while settling\n", dp->nbond,
+                        2.0 * dp->nbond / dp->ngrain, dp->nbroken));
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------------------------------ */
+/* Flow and the scene loop                                                   */
+
+PetscErrorCode DpCouplerFlowStart(DpCoupler dp, double p0)
+{
+  PetscFunctionBeginUser;
+  if (dp->rank == 0) {
+    for (int s = 0; s < PN_NSIDES; s++) PetscCall(PnNetworkSetBoundary(dp->net, (PnSide)s, dp->bc_type[s], dp->bc_pressure[s]));
+    PetscCall(PetscMalloc1(dp->ngrain, &dp->disk));
+  }
+  /* The first coupling builds the network from the present grains. */
+  PetscCall(couple(dp, PETSC_TRUE));
+  if (dp->rank == 0) {
+    double  *p;
+    PetscInt npore;
+    PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
+    PetscCall(PetscMalloc1(npore, &p));
+    for (PetscInt i = 0; i < npore; i++) p[i] = p0;
+    PetscCall(PnNetworkSetPressures(dp->net, p));
+    PetscCall(PetscFree(p));
+    PetscCall(PnNetworkComputeForces(dp->net, dp->pore_force));
+  }
+  PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
+  dp->flow = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpCouplerSetBoundary(DpCoupler dp, PnSide side, PnBCType type, double pressure)
+{
+  PetscFunctionBeginUser;
+  dp->bc_type[side]     = type;
+  dp->bc_pressure[side] = pressure;
+  if (dp->rank == 0 && dp->flow) PetscCall(PnNetworkSetBoundary(dp->net, side, type, pressure));
+  PetscFunctionReturn(0);
+}
+
+double DpCouplerSceneTime(DpCoupler dp)
+{
+  return (dp->step - dp->scene_step0) * dp->dt;
+}
+
+PetscErrorCode DpCouplerRun(DpCoupler dp)
+{
+  PetscInt       done = 0;
+  DpTimers       t0;
+
+  PetscFunctionBeginUser;
+  dp->scene_step0 = dp->step;
+  PetscCall(dp->scene->start(dp, dp->scene_ctx));
+  t0 = dp->timers;
+  while (done < dp->scene_steps) {
+    const PetscInt n = PetscMin(dp->report_steps, dp->scene_steps - done);
+    PetscInt       couplings = dp->timers.couplings - t0.couplings;
+    PetscCall(DpCouplerRunSteps(dp, n));
+    done += n;
+    couplings = dp->timers.couplings - t0.couplings;
+    PetscCall(PetscPrintf(dp->comm, "t %10.4e s  step %8ld  ksp its/coupling %5.1f  broken bonds %6" PetscInt_FMT "  %.3g ms/coupling step  coupler %4.1f%%\n",
+                          DpCouplerSceneTime(dp), dp->step, couplings ? (double)(dp->timers.ksp_its - t0.ksp_its) / couplings : 0.0, dp->nbroken,
+                          couplings ? 1e3 * (dp->timers.total - t0.total) / couplings : 0.0,
+                          100 * (dp->timers.coupler - t0.coupler) / PetscMax(1e-30, dp->timers.total - t0.total)));
+    if (dp->scene->report) PetscCall(dp->scene->report(dp, dp->scene_ctx));
+  }
+  if (dp->scene->finish) PetscCall(dp->scene->finish(dp, dp->scene_ctx));
+  PetscFunctionReturn(0);
+}

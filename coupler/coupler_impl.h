@@ -1,0 +1,86 @@
+/* Inside the coupler: the object, and the interface every scene implements. */
+#ifndef DP_COUPLER_IMPL_H
+#define DP_COUPLER_IMPL_H
+#include <petsctime.h>
+
+#include "bond.h"
+#include "dempore.h"
+#include "liggghts_bridge.h"
+#include "porenet.h"
+#include "walls.h"
+
+/* A scene: what happens after the sample is prepared. One file per scene
+ * (scene_*.c) behind the table in scene.c; the coupling step names none. */
+typedef struct {
+  const char *name, *description;
+  size_t      ctx_size; /* the scene's own state, zeroed, freed by the coupler */
+  PetscErrorCode (*set_from_options)(DpCoupler dp, void *ctx);
+  PetscErrorCode (*start)(DpCoupler dp, void *ctx);    /* walls, flow, loads */
+  PetscErrorCode (*report)(DpCoupler dp, void *ctx);   /* every report interval */
+  PetscErrorCode (*finish)(DpCoupler dp, void *ctx);   /* measured results */
+} DpScene;
+
+PetscErrorCode DpSceneFind(const char *name, const DpScene **scene);
+const char    *DpSceneNames(void);
+
+typedef struct {
+  PetscLogDouble total, coupler; /* wall seconds: the whole step loop, the coupler's share */
+  PetscInt       couplings, ksp_its;
+} DpTimers;
+
+struct _p_DpCoupler {
+  MPI_Comm    comm;
+  PetscMPIInt rank, size;
+  void       *lmp;
+
+  /* sample */
+  PetscInt  ngrain, seed;
+  double    rmin, rmax, phi0, aspect, density, youngs, poisson, restitution, friction;
+  double    dt, skin, damping, thickness, sigma_v, sigma_h, wall_stiffness;
+  double    prep_tol;
+  PetscInt  prep_max_steps, settle_steps;
+  double   *radius; /* per grain (id - 1) */
+  char      outdir[PETSC_MAX_PATH_LEN], inputs[PETSC_MAX_PATH_LEN];
+  DpWalls   walls;
+
+  /* bonds */
+  const DpBondLaw *bond_law;
+  DpBondParams     bond_par;
+  double           bond_lambda, bond_gap_tol;
+  PetscInt         nbond, nbroken;
+  DpBond          *bond;
+  char            *bond_auth; /* this rank owned grain a of the bond last step */
+
+  /* flow */
+  PetscBool  flow;          /* the pore network is on */
+  PetscInt   interval;      /* DEM steps per coupling interval */
+  PnNetwork  net;           /* rank 0 only */
+  PnDisk    *disk;          /* rank 0: grains as porenet disks */
+  double    *pore_force;    /* 2 per grain, held over the interval */
+  double    *gather;        /* 3 per grain, lammps_gather_atoms buffer */
+  PnBCType   bc_type[PN_NSIDES];
+  double     bc_pressure[PN_NSIDES];
+
+  /* stepping */
+  long      step, last_step; /* DEM step now, last step the callback advanced */
+  long      scene_step0;     /* first step of the scene */
+  PetscInt  report_steps, scene_steps;
+  DpTimers  timers;
+  char      scene_name[64];
+  const DpScene *scene;
+  void          *scene_ctx;
+  FILE          *csv;        /* the scene's time series, rank 0 */
+};
+
+/* Run n DEM steps (LIGGGHTS `run`), the callback doing the coupling. */
+PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n);
+/* Switch the pore network on with the current boundary conditions
+ * (dp->bc_type / bc_pressure); pressures start at p0 everywhere. */
+PetscErrorCode DpCouplerFlowStart(DpCoupler dp, double p0);
+/* Change one boundary condition of the running network. */
+PetscErrorCode DpCouplerSetBoundary(DpCoupler dp, PnSide side, PnBCType type, double pressure);
+/* Seconds of simulated time since the scene started. */
+double DpCouplerSceneTime(DpCoupler dp);
+/* Gathered grain positions (x, y per grain, all ranks); valid after a coupling. */
+PetscErrorCode DpCouplerGatherGrains(DpCoupler dp, double *xy);
+#endif

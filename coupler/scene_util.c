@@ -1,0 +1,171 @@
+#include <math.h>
+
+#include "scene_util.h"
+
+static double height(DpCoupler dp)
+{
+  return dp->walls.pos[PN_SIDE_YMAX] - dp->walls.pos[PN_SIDE_YMIN];
+}
+
+/* One stage of the drained test; -info shows how it settles. */
+static PetscErrorCode drained_stage(DpCoupler dp, PetscInt steps)
+{
+  const PetscInt chunk = PetscMax(1, steps / 10);
+  PetscFunctionBeginUser;
+  for (PetscInt done = 0; done < steps; done += chunk) {
+    PetscCall(DpCouplerRunSteps(dp, PetscMin(chunk, steps - done)));
+    PetscCall(PetscInfo(NULL, "drained test: step %ld, height %.9g m, top stress %.6g Pa\n", dp->step, height(dp), DpWallsStress(&dp->walls, PN_SIDE_YMAX)));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Total pore volume of the present grains (rank 0), from a network of its
+ * own: built at the first call, updated at the next. */
+static PetscErrorCode pore_volume(DpCoupler dp, PnNetwork *probe, double *V)
+{
+  double *xy;
+  PnDisk *disk;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc2(2 * dp->ngrain, &xy, dp->ngrain, &disk));
+  PetscCall(DpCouplerGatherGrains(dp, xy));
+  *V = 0;
+  if (dp->rank == 0) {
+    const double *vol;
+    PetscInt      npore;
+    for (PetscInt i = 0; i < dp->ngrain; i++) disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
+    if (!*probe) {
+      PetscCall(PnNetworkCreate(probe));
+      PetscCall(PnNetworkSetThickness(*probe, dp->thickness));
+      PetscCall(PnNetworkSetBox(*probe, dp->walls.pos));
+      PetscCall(PnNetworkSetDisks(*probe, dp->ngrain, disk));
+      PetscCall(PnNetworkSetUp(*probe));
+    } else {
+      PetscCall(PnNetworkSetBox(*probe, dp->walls.pos));
+      PetscCall(PnNetworkUpdate(*probe, disk, NULL));
+    }
+    PetscCall(PnNetworkGetSizes(*probe, &npore, NULL));
+    PetscCall(PnNetworkGetPoreVolumes(*probe, &vol));
+    for (PetscInt i = 0; i < npore; i++) *V += vol[i];
+  }
+  PetscCall(PetscFree2(xy, disk));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpMeasureDrained(DpCoupler dp, double ds, PetscInt steps, DpPoroelastic *pe)
+{
+  double    H0, H1, H2, V0, V1;
+  PnNetwork probe = NULL;
+
+  PetscFunctionBeginUser;
+  for (int w = 0; w < PN_NSIDES; w++) {
+    dp->walls.control[w]  = w == PN_SIDE_YMAX ? DP_WALL_STRESS : DP_WALL_FIXED;
+    dp->walls.velocity[w] = 0;
+  }
+  dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v;
+  PetscCall(drained_stage(dp, steps));
+  H0 = height(dp);
+  PetscCall(pore_volume(dp, &probe, &V0));
+  dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v - ds;
+  PetscCall(drained_stage(dp, steps));
+  H1 = height(dp);
+  PetscCall(pore_volume(dp, &probe, &V1));
+  PetscCall(PnNetworkDestroy(&probe));
+  dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v;
+  PetscCall(drained_stage(dp, steps));
+  H2 = height(dp);
+  PetscCheck(H1 > H0 && H1 > H2, dp->comm, PETSC_ERR_NOT_CONVERGED, "drained test: the sample did not swell on unloading (H %.9g -> %.9g -> %.9g m); give it more steps", H0,
+             H1, H2);
+  pe->Kv        = ds * H0 / (H1 - H0);
+  pe->Kv_reload = ds * H1 / (H1 - H2);
+  pe->alpha     = (V1 - V0) / ((H1 - H0) * DpWallsLength(&dp->walls, PN_SIDE_YMAX) * dp->thickness);
+  PetscCallMPI(MPI_Bcast(&pe->alpha, 1, MPI_DOUBLE, 0, dp->comm));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpMeasureNetwork(DpCoupler dp, DpPoroelastic *pe)
+{
+  double buf[5] = {0};
+
+  PetscFunctionBeginUser;
+  pe->H = height(dp);
+  pe->W = DpWallsLength(&dp->walls, PN_SIDE_YMAX);
+  if (dp->rank == 0) {
+    const double *vol;
+    PetscInt      npore;
+    double        kx, V = 0;
+    PetscCall(PnNetworkGetFluid(dp->net, &buf[3], &buf[4]));
+    PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
+    PetscCall(PnNetworkGetPoreVolumes(dp->net, &vol));
+    for (PetscInt i = 0; i < npore; i++) V += vol[i];
+    buf[0] = V / (pe->H * pe->W * dp->thickness);
+    PetscCall(PnNetworkPermeability(dp->net, &kx, &buf[1]));
+  }
+  PetscCallMPI(MPI_Bcast(buf, 5, MPI_DOUBLE, 0, dp->comm));
+  pe->n  = buf[0];
+  pe->k  = buf[1];
+  pe->mu = buf[3];
+  pe->Kf = buf[4];
+  pe->S  = pe->n / pe->Kf + pe->alpha * pe->alpha / pe->Kv;
+  pe->c  = pe->k / (pe->mu * pe->S);
+  PetscCall(PetscPrintf(dp->comm,
+                        "sample: H %.4g mm, W %.4g mm, porosity %.4f, k %.4g m^2, drained K_v %.4g Pa (reload %.4g), Biot alpha %.4f; mu %g Pa s, K_f %g Pa -> S %.4g 1/Pa, c %.4g m^2/s, H^2/c %.4g s (%.0f DEM steps)\n",
+                        1e3 * pe->H, 1e3 * pe->W, pe->n, pe->k, pe->Kv, pe->Kv_reload, pe->alpha, pe->mu, pe->Kf, pe->S, pe->c, pe->H * pe->H / pe->c,
+                        pe->H * pe->H / pe->c / dp->dt));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpLayerPressures(DpCoupler dp, int nbins, double *pmean)
+{
+  const double *p, *node;
+  PetscInt      npore;
+  double       *count;
+  const double  H = height(dp);
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscCalloc1(nbins, &count));
+  PetscCall(PetscArrayzero(pmean, nbins));
+  PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
+  PetscCall(PnNetworkGetPressures(dp->net, &p));
+  PetscCall(PnNetworkGetPoreNodes(dp->net, &node));
+  for (PetscInt i = 0; i < npore; i++) {
+    const int b = PetscMax(0, PetscMin(nbins - 1, (int)((node[2 * i + 1] - dp->walls.pos[PN_SIDE_YMIN]) / H * nbins)));
+    pmean[b] += p[i];
+    count[b] += 1;
+  }
+  for (int b = 0; b < nbins; b++) pmean[b] = count[b] ? pmean[b] / count[b] : NAN;
+  PetscCall(PetscFree(count));
+  PetscFunctionReturn(0);
+}
+
+double DpMinimizeLog(double (*f)(double, void *), void *ctx, double lo, double hi)
+{
+  const double g = 0.5 * (sqrt(5.0) - 1);
+  double       a = log(lo), b = log(hi);
+  for (int it = 0; it < 80; it++) {
+    const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    if (f(exp(x1), ctx) < f(exp(x2), ctx)) b = x2;
+    else a = x1;
+  }
+  return exp(0.5 * (a + b));
+}
+
+PetscErrorCode DpTableAppend(DpTable *t, const double *row)
+{
+  PetscFunctionBeginUser;
+  if (t->nrow == t->cap) {
+    t->cap = 2 * t->cap + 64;
+    PetscCall(PetscRealloc(t->cap * t->ncol * sizeof(double), &t->v));
+  }
+  PetscCall(PetscArraycpy(&t->v[t->nrow * t->ncol], row, t->ncol));
+  t->nrow++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpTableFree(DpTable *t)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscFree(t->v));
+  t->nrow = t->cap = 0;
+  PetscFunctionReturn(0);
+}
