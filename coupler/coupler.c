@@ -69,7 +69,7 @@ PetscErrorCode DpCouplerDestroy(DpCoupler *pdp)
   if (!dp) PetscFunctionReturn(0);
   if (dp->lmp) lammps_close(dp->lmp);
   PetscCall(PnNetworkDestroy(&dp->net));
-  if (dp->csv) fclose(dp->csv);
+  PetscCall(DpOutputClose(dp));
   PetscCall(PetscFree(dp->scene_ctx));
   PetscCall(PetscFree3(dp->radius, dp->pore_force, dp->gather));
   PetscCall(PetscFree(dp->bond));
@@ -553,7 +553,9 @@ PetscErrorCode DpCouplerRun(DpCoupler dp)
 
   PetscFunctionBeginUser;
   dp->scene_step0 = dp->step;
+  PetscCall(DpOutputOpen(dp));
   PetscCall(dp->scene->start(dp, dp->scene_ctx));
+  PetscCall(DpOutputFrame(dp));
   t0 = dp->timers;
   while (done < dp->scene_steps) {
     const PetscInt n = PetscMin(dp->report_steps, dp->scene_steps - done);
@@ -566,7 +568,9 @@ PetscErrorCode DpCouplerRun(DpCoupler dp)
                           couplings ? 1e3 * (dp->timers.total - t0.total) / couplings : 0.0,
                           100 * (dp->timers.coupler - t0.coupler) / PetscMax(1e-30, dp->timers.total - t0.total)));
     if (dp->scene->report) PetscCall(dp->scene->report(dp, dp->scene_ctx));
+    PetscCall(DpOutputFrame(dp));
   }
   if (dp->scene->finish) PetscCall(dp->scene->finish(dp, dp->scene_ctx));
+  PetscCall(PetscPrintf(dp->comm, "dempore: wrote %s/dempore.h5 (%" PetscInt_FMT " frames; open dempore.xmf in ParaView)\n", dp->outdir, dp->nframe));
   PetscFunctionReturn(0);
 }

@@ -4,6 +4,7 @@
 #include <petsctime.h>
 
 #include "bond.h"
+#include "h5util.h"
 #include "dempore.h"
 #include "liggghts_bridge.h"
 #include "porenet.h"
@@ -69,8 +70,19 @@ struct _p_DpCoupler {
   char      scene_name[64];
   const DpScene *scene;
   void          *scene_ctx;
-  FILE          *csv;        /* the scene's time series, rank 0 */
+
+  /* output (rank 0) */
+  hid_t     h5;
+  char      h5path[PETSC_MAX_PATH_LEN];
+  PetscInt  nframe;
+  double   *frame_time;
+  PetscInt *frame_npore;
 };
+
+/* output.c: the HDF5 time series and its XDMF sidecar. */
+PetscErrorCode DpOutputOpen(DpCoupler dp);
+PetscErrorCode DpOutputFrame(DpCoupler dp); /* collective */
+PetscErrorCode DpOutputClose(DpCoupler dp);
 
 /* Run n DEM steps (LIGGGHTS `run`), the callback doing the coupling. */
 PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n);

@@ -8,12 +8,10 @@
  * from an unloading step of the same sample in the DEM, all measured before
  * the flow starts.
  *
- * Why alpha: the grains are rigid, but their contacts are overlaps, and an
- * overlap that shrinks on unloading gives the solid back area the pores do
- * not gain, so alpha < 1 (0.66 for Hertz grains of E = 1e8 Pa at 100 kPa).
- * The arc forces are minus p times the gradient of the pore area, so the
- * same alpha is the coefficient of p in the effective stress. A uniform
- * pore pressure moves no grain, so 1/M = n / K_f (no K_s term). */
+ * Rigid grains give alpha = 1: the network's storage follows the swept
+ * pore volume (porenet.h), which changes with the bulk volume whatever the
+ * overlaps do, and a uniform pore pressure moves no grain, so 1/M = n / K_f.
+ * The measured alpha checks that the hull and the walls keep to it. */
 #include <math.h>
 
 #include "scene_util.h"

@@ -19,8 +19,9 @@ static PetscErrorCode drained_stage(DpCoupler dp, PetscInt steps)
   PetscFunctionReturn(0);
 }
 
-/* Total pore volume of the present grains (rank 0), from a network of its
- * own: built at the first call, updated at the next. */
+/* Total swept pore volume of the present grains (rank 0; the volume whose
+ * change is the fluid taken in, porenet.h), from a network of its own:
+ * built at the first call, updated at the next. */
 static PetscErrorCode pore_volume(DpCoupler dp, PnNetwork *probe, double *V)
 {
   double *xy;
@@ -45,7 +46,7 @@ static PetscErrorCode pore_volume(DpCoupler dp, PnNetwork *probe, double *V)
       PetscCall(PnNetworkUpdate(*probe, disk, NULL));
     }
     PetscCall(PnNetworkGetSizes(*probe, &npore, NULL));
-    PetscCall(PnNetworkGetPoreVolumes(*probe, &vol));
+    PetscCall(PnNetworkGetSweptVolumes(*probe, &vol));
     for (PetscInt i = 0; i < npore; i++) *V += vol[i];
   }
   PetscCall(PetscFree2(xy, disk));

@@ -5,9 +5,9 @@ target_link_libraries(pnpack PUBLIC PkgConfig::PETSC MPI::MPI_C PkgConfig::GSL m
 
 # The pore network library and its command line.
 add_library(porenet network.c triangulate.c topology.c geometry.c solve.c output.c
-            conductance.c conductance_aperture.c conductance_bond_gated.c)
+            conductance.c conductance_aperture.c conductance_bond_gated.c h5util.c)
 target_include_directories(porenet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(porenet PUBLIC pnpack PkgConfig::PETSC MPI::MPI_C PRIVATE PkgConfig::QHULL PkgConfig::HDF5)
+target_link_libraries(porenet PUBLIC pnpack PkgConfig::PETSC MPI::MPI_C PkgConfig::HDF5 PRIVATE PkgConfig::QHULL)
 
 add_executable(porenet_exe main.c)
 set_target_properties(porenet_exe PROPERTIES OUTPUT_NAME porenet)

@@ -140,6 +140,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     net->pore_node[2 * p]     = nx / m;
     net->pore_node[2 * p + 1] = ny / m;
     net->pore_area[p]         = 0.5 * area2 - sectors;
+    net->pore_swept[p]        = net->pore_area[p] * net->h;
   }
   exterior_forces(net);
   /* Overlapping neighbours: both sectors covered the half-lens inside the

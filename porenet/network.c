@@ -61,7 +61,7 @@ PetscErrorCode PnNetworkCreate(PnNetwork *net)
 static PetscErrorCode free_geometry(PnNetwork net)
 {
   PetscFunctionBeginUser;
-  PetscCall(PetscFree3(net->pore_area, net->pore_volume, net->pore_node));
+  PetscCall(PetscFree4(net->pore_area, net->pore_volume, net->pore_node, net->pore_swept));
   PetscCall(PetscFree4(net->throat_gap, net->throat_length, net->throat_cond, net->throat_dir));
   PetscCall(PetscFree(net->corner_force));
   PetscCall(PetscFree3(net->exterior_force, net->hull_in, net->hull_out));
@@ -71,7 +71,7 @@ static PetscErrorCode free_geometry(PnNetwork net)
 static PetscErrorCode alloc_geometry(PnNetwork net)
 {
   PetscFunctionBeginUser;
-  PetscCall(PetscMalloc3(net->npore + 1, &net->pore_area, net->npore + 1, &net->pore_volume, 2 * net->npore + 1, &net->pore_node));
+  PetscCall(PetscMalloc4(net->npore + 1, &net->pore_area, net->npore + 1, &net->pore_volume, 2 * net->npore + 1, &net->pore_node, net->npore + 1, &net->pore_swept));
   PetscCall(PetscMalloc4(net->nthroat + 1, &net->throat_gap, net->nthroat + 1, &net->throat_length, net->nthroat + 1, &net->throat_cond,
                          2 * net->nthroat + 1, &net->throat_dir));
   PetscCall(PetscMalloc1(2 * net->ncorner + 1, &net->corner_force));
@@ -479,7 +479,7 @@ PetscErrorCode PnNetworkSetUp(PnNetwork net)
   PetscCall(build_topology(net));
   PetscCall(PetscCalloc1(net->npore + 1, &net->pressure));
   PetscCall(PetscMalloc1(net->npore + 1, &net->volume_prev));
-  PetscCall(PetscArraycpy(net->volume_prev, net->pore_volume, net->npore));
+  PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
   net->have_volume_prev = PETSC_TRUE;
   net->setup            = PETSC_TRUE;
   PetscFunctionReturn(0);
@@ -595,7 +595,7 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
       if (net->pore_origin[i] < 0) new_now += net->pore_volume[i];
     if (new_now > 0)
       for (PetscInt i = 0; i < net->npore; i++)
-        if (net->pore_origin[i] < 0) v[i] = net->pore_volume[i] * gone_prev / new_now;
+        if (net->pore_origin[i] < 0) v[i] = net->pore_volume[i] * gone_prev / new_now; /* exact volumes as weights: positive */
   }
   PetscCall(PetscFree(net->pressure));
   PetscCall(PetscFree(net->volume_prev));
@@ -686,6 +686,13 @@ PetscErrorCode PnNetworkGetPoreVolumes(PnNetwork net, const double **volume)
 {
   PetscFunctionBeginUser;
   *volume = net->pore_volume;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetSweptVolumes(PnNetwork net, const double **volume)
+{
+  PetscFunctionBeginUser;
+  *volume = net->pore_swept;
   PetscFunctionReturn(0);
 }
 

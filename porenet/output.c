@@ -5,46 +5,8 @@
 
 #include <hdf5.h>
 
+#include "h5util.h"
 #include "porenet_impl.h"
-
-#define PN_H5CHECK(expr, what) PetscCheck((expr) >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "HDF5: cannot %s", what)
-
-static PetscErrorCode write_dataset(hid_t file, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data, const char *units)
-{
-  hid_t space, set, atype, aspace, attr;
-
-  PetscFunctionBeginUser;
-  space = H5Screate_simple(rank, dims, NULL);
-  PN_H5CHECK(space, "create a dataspace");
-  set = H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  PN_H5CHECK(set, name);
-  if (dims[0] > 0) PN_H5CHECK(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
-  atype = H5Tcopy(H5T_C_S1);
-  PN_H5CHECK(H5Tset_size(atype, strlen(units) + 1), "size a string");
-  aspace = H5Screate(H5S_SCALAR);
-  attr   = H5Acreate2(set, "units", atype, aspace, H5P_DEFAULT, H5P_DEFAULT);
-  PN_H5CHECK(attr, "create a units attribute");
-  PN_H5CHECK(H5Awrite(attr, atype, units), "write a units attribute");
-  H5Aclose(attr);
-  H5Sclose(aspace);
-  H5Tclose(atype);
-  H5Dclose(set);
-  H5Sclose(space);
-  PetscFunctionReturn(0);
-}
-
-static PetscErrorCode write_scalar_attribute(hid_t file, const char *name, double value)
-{
-  hid_t space = H5Screate(H5S_SCALAR), attr;
-
-  PetscFunctionBeginUser;
-  attr = H5Acreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-  PN_H5CHECK(attr, name);
-  PN_H5CHECK(H5Awrite(attr, H5T_NATIVE_DOUBLE, &value), name);
-  H5Aclose(attr);
-  H5Sclose(space);
-  PetscFunctionReturn(0);
-}
 
 static const char *base_name(const char *path)
 {
@@ -115,9 +77,9 @@ PetscErrorCode PnNetworkWriteHDF5(PnNetwork net, const char *path)
   PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", path));
   file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   PetscCheck(file >= 0, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot create HDF5 file %s", tmp);
-  PetscCall(write_scalar_attribute(file, "thickness_m", net->h));
-  PetscCall(write_scalar_attribute(file, "viscosity_Pa_s", net->mu));
-  PetscCall(write_scalar_attribute(file, "bulk_modulus_Pa", net->Kf));
+  PetscCall(PnH5WriteScalarAttribute(file, "thickness_m", net->h));
+  PetscCall(PnH5WriteScalarAttribute(file, "viscosity_Pa_s", net->mu));
+  PetscCall(PnH5WriteScalarAttribute(file, "bulk_modulus_Pa", net->Kf));
   PetscCall(PetscMalloc3(2 * net->ngrain + 1, &xy, net->ngrain + 1, &r, net->ngrain + 1, &ids));
   for (PetscInt i = 0; i < net->ngrain; i++) {
     xy[2 * i]     = net->grain[i].x;
@@ -128,9 +90,9 @@ PetscErrorCode PnNetworkWriteHDF5(PnNetwork net, const char *path)
   group = H5Gcreate2(file, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   dims[0] = (hsize_t)net->ngrain;
   dims[1] = 2;
-  PetscCall(write_dataset(group, "xy", H5T_NATIVE_DOUBLE, 2, dims, xy, "m"));
-  PetscCall(write_dataset(group, "radius", H5T_NATIVE_DOUBLE, 1, dims, r, "m"));
-  PetscCall(write_dataset(group, "id", H5T_NATIVE_INT64, 1, dims, ids, "1"));
+  PetscCall(PnH5WriteDataset(group, "xy", H5T_NATIVE_DOUBLE, 2, dims, xy, "m"));
+  PetscCall(PnH5WriteDataset(group, "radius", H5T_NATIVE_DOUBLE, 1, dims, r, "m"));
+  PetscCall(PnH5WriteDataset(group, "id", H5T_NATIVE_INT64, 1, dims, ids, "1"));
   H5Gclose(group);
   PetscCall(PetscFree3(xy, r, ids));
 
@@ -146,13 +108,13 @@ PetscErrorCode PnNetworkWriteHDF5(PnNetwork net, const char *path)
   }
   group   = H5Gcreate2(file, "pores", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   dims[0] = ncells;
-  PetscCall(write_dataset(group, "cells", H5T_NATIVE_INT64, 1, dims, cells, "1"));
+  PetscCall(PnH5WriteDataset(group, "cells", H5T_NATIVE_INT64, 1, dims, cells, "1"));
   PetscCall(PetscFree(cells));
   dims[0] = (hsize_t)net->npore;
-  PetscCall(write_dataset(group, "pressure", H5T_NATIVE_DOUBLE, 1, dims, net->pressure, "Pa"));
-  PetscCall(write_dataset(group, "area", H5T_NATIVE_DOUBLE, 1, dims, net->pore_area, "m^2"));
-  PetscCall(write_dataset(group, "volume", H5T_NATIVE_DOUBLE, 1, dims, net->pore_volume, "m^3"));
-  PetscCall(write_dataset(group, "node", H5T_NATIVE_DOUBLE, 2, dims, net->pore_node, "m"));
+  PetscCall(PnH5WriteDataset(group, "pressure", H5T_NATIVE_DOUBLE, 1, dims, net->pressure, "Pa"));
+  PetscCall(PnH5WriteDataset(group, "area", H5T_NATIVE_DOUBLE, 1, dims, net->pore_area, "m^2"));
+  PetscCall(PnH5WriteDataset(group, "volume", H5T_NATIVE_DOUBLE, 1, dims, net->pore_volume, "m^3"));
+  PetscCall(PnH5WriteDataset(group, "node", H5T_NATIVE_DOUBLE, 2, dims, net->pore_node, "m"));
   H5Gclose(group);
 
   group = H5Gcreate2(file, "throats", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -162,17 +124,17 @@ PetscErrorCode PnNetworkWriteHDF5(PnNetwork net, const char *path)
     pairs[2 * t]     = net->throat[t].a;
     pairs[2 * t + 1] = net->throat[t].b;
   }
-  PetscCall(write_dataset(group, "grains", H5T_NATIVE_INT64, 2, dims, pairs, "1"));
+  PetscCall(PnH5WriteDataset(group, "grains", H5T_NATIVE_INT64, 2, dims, pairs, "1"));
   for (PetscInt t = 0; t < net->nthroat; t++) {
     pairs[2 * t]     = net->throat[t].p;
     pairs[2 * t + 1] = net->throat[t].q;
   }
-  PetscCall(write_dataset(group, "pores", H5T_NATIVE_INT64, 2, dims, pairs, "1 (negative: box side -1-q, in order xmin xmax ymin ymax)"));
-  PetscCall(write_dataset(group, "gap", H5T_NATIVE_DOUBLE, 1, dims, net->throat_gap, "m"));
-  PetscCall(write_dataset(group, "length", H5T_NATIVE_DOUBLE, 1, dims, net->throat_length, "m"));
-  PetscCall(write_dataset(group, "conductance", H5T_NATIVE_DOUBLE, 1, dims, net->throat_cond, "m^3/(Pa s)"));
+  PetscCall(PnH5WriteDataset(group, "pores", H5T_NATIVE_INT64, 2, dims, pairs, "1 (negative: box side -1-q, in order xmin xmax ymin ymax)"));
+  PetscCall(PnH5WriteDataset(group, "gap", H5T_NATIVE_DOUBLE, 1, dims, net->throat_gap, "m"));
+  PetscCall(PnH5WriteDataset(group, "length", H5T_NATIVE_DOUBLE, 1, dims, net->throat_length, "m"));
+  PetscCall(PnH5WriteDataset(group, "conductance", H5T_NATIVE_DOUBLE, 1, dims, net->throat_cond, "m^3/(Pa s)"));
   for (PetscInt t = 0; t < net->nthroat; t++) col[t] = net->throat[t].bond >= 0 ? (net->bond[net->throat[t].bond].intact ? 1 : 0) : -1;
-  PetscCall(write_dataset(group, "bond_state", H5T_NATIVE_DOUBLE, 1, dims, col, "1 intact, 0 broken, -1 unbonded"));
+  PetscCall(PnH5WriteDataset(group, "bond_state", H5T_NATIVE_DOUBLE, 1, dims, col, "1 intact, 0 broken, -1 unbonded"));
   PetscCall(PetscFree2(pairs, col));
   H5Gclose(group);
   PN_H5CHECK(H5Fclose(file), "close the file");

@@ -80,6 +80,12 @@ PetscErrorCode PnNetworkGetSizes(PnNetwork net, PetscInt *npores, PetscInt *nthr
 PetscErrorCode PnNetworkGetPressures(PnNetwork net, const double **p);
 PetscErrorCode PnNetworkSetPressures(PnNetwork net, const double *p);
 PetscErrorCode PnNetworkGetPoreVolumes(PnNetwork net, const double **volume);
+/* Swept volume of every pore: the cell minus the full sectors of its
+ * grains, without the overlap correction. Grains keep their volume (an
+ * overlap stands for contact deformation), so a pore takes in the change of
+ * this volume, which changes with the bulk volume exactly; the transient
+ * solve's source term is its rate of change. */
+PetscErrorCode PnNetworkGetSweptVolumes(PnNetwork net, const double **volume);
 /* Node (pressure point) of every pore: xy[2*i], xy[2*i+1] (m). */
 PetscErrorCode PnNetworkGetPoreNodes(PnNetwork net, const double **xy);
 /* Volumetric inflow (m^3/s, into the network) through one box side. */

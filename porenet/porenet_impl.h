@@ -40,6 +40,11 @@ struct _p_PnNetwork {
 
   /* geometry, refreshed by every update */
   double *pore_area, *pore_volume, *pore_node; /* node: 2 per pore */
+  /* Swept volume: cell minus the full grain sectors, i.e. without the
+   * overlap correction. Grains keep their volume (an overlap stands for
+   * contact deformation), so this, not the exact pore volume, changes by
+   * the fluid a pore takes in; the transient's volume history is of it. */
+  double *pore_swept;
   double *throat_gap, *throat_length, *throat_cond;
   double *throat_dir;    /* unit vector a -> b, 2 per throat */
   double *corner_force;  /* force per unit p h on the corner's grain, 2 per corner */
@@ -48,7 +53,7 @@ struct _p_PnNetwork {
   double  r_mean;
 
   /* state */
-  double   *pressure, *volume_prev;
+  double   *pressure, *volume_prev; /* volume_prev: swept volumes at the last solve */
   PetscInt *pore_origin; /* previous index of each pore after a rebuild, -1 new; NULL: identity */
   PetscBool have_volume_prev;
 

@@ -204,7 +204,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
     }
   }
   if (dt > 0 && net->have_volume_prev)
-    for (PetscInt i = 0; i < net->npore; i++) b[i] -= (net->pore_volume[i] - net->volume_prev[i]) / dt;
+    for (PetscInt i = 0; i < net->npore; i++) b[i] -= (net->pore_swept[i] - net->volume_prev[i]) / dt;
   *nsealed = 0;
   if (compressible)
     for (PetscInt i = 0; i < net->npore; i++) {
@@ -224,7 +224,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
       for (PetscInt i = 0; i < net->npore; i++)
         if (sealed[i]) {
           const PetscInt root = find_root(net->cluster, i);
-          change[root] += net->pore_volume[i] - net->volume_prev[i];
+          change[root] += net->pore_swept[i] - net->volume_prev[i];
           volume[root] += net->pore_volume[i];
         }
       for (PetscInt i = 0; i < net->npore; i++)
@@ -344,7 +344,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   PetscCall(VecGetArray(net->x, &x));
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));
   PetscCall(VecRestoreArray(net->x, &x));
-  PetscCall(PetscArraycpy(net->volume_prev, net->pore_volume, net->npore));
+  PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
   net->have_volume_prev = PETSC_TRUE;
   PetscFunctionReturn(0);
 }

@@ -225,11 +225,11 @@ static void transient_mass_balance(void **state)
     double       storage = 0, inflow, bnorm;
     for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){pack.disk[i].x, pack.box[3] - (pack.box[3] - pack.disk[i].y) * squeeze, pack.disk[i].r};
     OK(PetscArraycpy(p_old, net->pressure, net->npore));
-    OK(PetscArraycpy(v_old, net->pore_volume, net->npore));
+    OK(PetscArraycpy(v_old, net->pore_swept, net->npore));
     OK(PnNetworkUpdate(net, moved, NULL));
     assert_true(net->pore_origin == NULL); /* same pores: p_old and v_old apply */
     OK(PnNetworkSolveTransient(net, dt));
-    for (PetscInt i = 0; i < net->npore; i++) storage += (net->pore_volume[i] / K * (net->pressure[i] - p_old[i]) + net->pore_volume[i] - v_old[i]) / dt;
+    for (PetscInt i = 0; i < net->npore; i++) storage += (net->pore_volume[i] / K * (net->pressure[i] - p_old[i]) + net->pore_swept[i] - v_old[i]) / dt;
     OK(PnNetworkGetBoundaryInflow(net, PN_SIDE_YMAX, &inflow));
     /* ||b|| in SI: the system is solved scaled by its largest diagonal */
     OK(VecNorm(net->rhs, NORM_2, &bnorm));

@@ -94,6 +94,49 @@ static void uniform_pressure_zero_force(void **state)
   OK(PnPackFree(&pack));
 }
 
+/* Grains keep their volume: under an affine squeeze (angles kept, overlaps
+ * growing) the swept volumes change by exactly the change of the cells'
+ * area, while the exact pore volume loses less (the growing lenses hand
+ * it solid area that a real, deformed grain would not). */
+static void swept_volume_follows_bulk(void **state)
+{
+  PnPack        pack;
+  PnNetwork     net;
+  PnDisk       *moved;
+  const double  s2 = 0.98 * 0.98;
+  double        swept0 = 0, swept1 = 0, exact0 = 0, exact1 = 0, cells = 0;
+  const double *v;
+  (void)state;
+  OK(PnPackRandom(1000, 0.5e-4, 1e-4, 0.8, 3, 0.02, &pack));
+  net = network_on(&pack);
+  OK(PnNetworkSetUp(net));
+  for (PetscInt i = 0; i < net->npore; i++) {
+    swept0 += net->pore_swept[i];
+    exact0 += net->pore_volume[i];
+  }
+  for (PetscInt p = 0; p < net->npore; p++) {
+    const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
+    for (PetscInt k = 0; k < m; k++) {
+      const PnDisk *a = &pack.disk[net->cell_grain[s + k]], *b = &pack.disk[net->cell_grain[s + (k + 1) % m]];
+      cells += 0.5 * (a->x * b->y - a->y * b->x);
+    }
+  }
+  OK(PetscMalloc1(pack.n, &moved));
+  for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){0.98 * pack.disk[i].x, 0.98 * pack.disk[i].y, pack.disk[i].r};
+  OK(PnNetworkUpdate(net, moved, NULL));
+  OK(PnNetworkGetSweptVolumes(net, &v));
+  for (PetscInt i = 0; i < net->npore; i++) {
+    swept1 += v[i];
+    exact1 += net->pore_volume[i];
+  }
+  print_message("affine squeeze: swept change %.6g, cells' change %.6g, exact change %.6g (m^3)\n", swept1 - swept0, (s2 - 1) * cells * net->h, exact1 - exact0);
+  assert_true(fabs((swept1 - swept0) - (s2 - 1) * cells * net->h) < 1e-9 * fabs(swept1 - swept0));
+  assert_true(exact1 - exact0 > swept1 - swept0); /* the lenses grew */
+  OK(PetscFree(moved));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
 /* A grain at the edge of one pore gets F = p h 2 r sin(theta/2) toward its
  * centre; theta = 60 degrees in an equilateral cell. The box sides are held
  * at zero pressure, so the outer arcs carry none. */
@@ -155,7 +198,7 @@ int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(square_lattice_cells), cmocka_unit_test(triangular_lattice_cells), cmocka_unit_test(overlap_correction),
-    cmocka_unit_test(uniform_pressure_zero_force), cmocka_unit_test(single_pore_force), cmocka_unit_test(degenerate_input),
+    cmocka_unit_test(uniform_pressure_zero_force), cmocka_unit_test(single_pore_force), cmocka_unit_test(swept_volume_follows_bulk), cmocka_unit_test(degenerate_input),
   };
   return RUN(tests);
 }

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Uniaxial flow test, the seed's Figures 1 and 2: inflow and outflow rates
+# against time and pressure profiles at several times, DEM-coupled (dots)
+# against 1D diffusion with the DEM's measured K_v, alpha and the network's
+# k and n (lines).
+#   cases/uniaxial_flow/run.sh [dempore options]  -> cases/uniaxial_flow/out/
+# Extra options override case.opts (e.g. -coupler_interval 100).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/../.." && pwd)
+"$top/setup.sh" >/dev/null
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+out=${OUT:-$here/out}
+mkdir -p "$out"
+"$top/build/coupler/dempore" -options_file "$here/case.opts" -dempore_out "$out" "$@" | tee "$out/run.log"
+/usr/bin/python3 "$here/plot.py" "$out"

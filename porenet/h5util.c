@@ -1,0 +1,41 @@
+/* HDF5 datasets with units, shared by the writers of porenet and the coupler. */
+#include <string.h>
+
+#include "h5util.h"
+
+PetscErrorCode PnH5WriteDataset(hid_t file, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data, const char *units)
+{
+  hid_t space, set, atype, aspace, attr;
+
+  PetscFunctionBeginUser;
+  space = H5Screate_simple(rank, dims, NULL);
+  PN_H5CHECK(space, "create a dataspace");
+  set = H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  PN_H5CHECK(set, name);
+  if (dims[0] > 0) PN_H5CHECK(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
+  atype = H5Tcopy(H5T_C_S1);
+  PN_H5CHECK(H5Tset_size(atype, strlen(units) + 1), "size a string");
+  aspace = H5Screate(H5S_SCALAR);
+  attr   = H5Acreate2(set, "units", atype, aspace, H5P_DEFAULT, H5P_DEFAULT);
+  PN_H5CHECK(attr, "create a units attribute");
+  PN_H5CHECK(H5Awrite(attr, atype, units), "write a units attribute");
+  H5Aclose(attr);
+  H5Sclose(aspace);
+  H5Tclose(atype);
+  H5Dclose(set);
+  H5Sclose(space);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnH5WriteScalarAttribute(hid_t file, const char *name, double value)
+{
+  hid_t space = H5Screate(H5S_SCALAR), attr;
+
+  PetscFunctionBeginUser;
+  attr = H5Acreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+  PN_H5CHECK(attr, name);
+  PN_H5CHECK(H5Awrite(attr, H5T_NATIVE_DOUBLE, &value), name);
+  H5Aclose(attr);
+  H5Sclose(space);
+  PetscFunctionReturn(0);
+}
