@@ -47,57 +47,81 @@ static void arc_force(double r, const double v1[2], const double v2[2], double *
   f[1] = -r * (v1[0] - v2[0]);
 }
 
-/* The direction half-way counter-clockwise from v1 to v2. */
-static void ccw_bisector(const double v1[2], const double v2[2], double *m)
+/* Counter-clockwise angle from v1 to v2, in (0, 2 pi]. */
+static double ccw_angle(const double v1[2], const double v2[2])
 {
   double phi = PetscAtan2Real(v1[0] * v2[1] - v1[1] * v2[0], v1[0] * v2[0] + v1[1] * v2[1]);
-  if (phi <= 0) phi += 2 * PETSC_PI;
-  m[0] = PetscCosReal(0.5 * phi) * v1[0] - PetscSinReal(0.5 * phi) * v1[1];
-  m[1] = PetscSinReal(0.5 * phi) * v1[0] + PetscCosReal(0.5 * phi) * v1[1];
+  return phi <= 0 ? phi + 2 * PETSC_PI : phi;
 }
 
-/* The outer arcs of boundary grains, which no cell covers, face the fluid
- * between the hull and the box side (at the side's pressure, or at the
- * hull pore's when the side is closed). Each boundary grain's outer arc,
- * from its incoming to its outgoing hull edge, is split at its bisector
- * between the two hull throats, so that a uniform pressure loads every
- * grain, boundary grains included, with zero net force. Where the hull
- * does not pass through a grain exactly once (a pinched boundary), the
- * quarter circle on the outer side of each edge stands in. */
-static void exterior_forces(PnNetwork net)
+static const double side_normal[PN_NSIDES][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}}; /* towards the side */
+
+/* Distance from a point to a box side. */
+static double to_side(const PnNetwork net, PnSide s, const PnDisk *g)
 {
-  for (PetscInt t = 0; t < net->nthroat; t++)
-    if (net->throat[t].q < 0) net->hull_in[net->throat[t].b] = net->hull_out[net->throat[t].a] = -1;
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnThroat *th = &net->throat[t];
-    if (th->q >= 0) continue;
-    net->hull_out[th->a] = net->hull_out[th->a] == -1 ? t : -2;
-    net->hull_in[th->b]  = net->hull_in[th->b] == -1 ? t : -2;
+  switch (s) {
+  case PN_SIDE_XMIN: return g->x - net->box[0];
+  case PN_SIDE_XMAX: return net->box[1] - g->x;
+  case PN_SIDE_YMIN: return g->y - net->box[2];
+  default: return net->box[3] - g->y;
   }
+}
+
+/* The space between the hull and the box sides belongs to the hull pores:
+ * hull throat a -> b (its pore on the left) owns the region between the
+ * edge, the perpendiculars from a and b to the side it faces, and that
+ * side, less the grain sectors in it (then scaled, see below). Where the hull turns from one side
+ * to the next at grain a, the box corner between the two perpendiculars
+ * goes to the throat leaving a. The grains' outer arcs are split the same
+ * way, so the pressure on each arc is minus the gradient of its region's
+ * area: a uniform pressure loads every grain with zero net force, and the
+ * swept volumes tile the box, so they change with it exactly (rigid grains,
+ * Biot alpha = 1, up to the wall overlaps). The outer fluid is at the
+ * hull pore's pressure or, on a held side, at the side's. The region adds
+ * to the hull pore's volumes, not to its cell area. */
+static void exterior_regions(PnNetwork net, double cells_area)
+{
+  double sum = 0, scale;
+  for (PetscInt t = 0; t < net->nthroat; t++)
+    if (net->throat[t].q < 0) net->hull_in[net->throat[t].b] = -1;
+  for (PetscInt t = 0; t < net->nthroat; t++)
+    if (net->throat[t].q < 0) net->hull_in[net->throat[t].b] = net->hull_in[net->throat[t].b] == -1 ? t : -2;
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
-    const double    u[2] = {net->throat_dir[2 * t], net->throat_dir[2 * t + 1]}, back[2] = {-u[0], -u[1]};
-    double          m[2], *fa = &net->exterior_force[4 * t], *fb = &net->exterior_force[4 * t + 2];
-    PetscInt        other;
+    const PnSide    side = (PnSide)(-1 - th->q);
+    const PnDisk   *ga = &net->grain[th->a], *gb = &net->grain[th->b];
+    const double    u[2] = {net->throat_dir[2 * t], net->throat_dir[2 * t + 1]}, back[2] = {-u[0], -u[1]}, *w = side_normal[side];
+    const double    da = to_side(net, side, ga), db = to_side(net, side, gb);
+    const double    along = PetscAbsReal(w[0] * (gb->y - ga->y) - w[1] * (gb->x - ga->x));
+    const double   *start = w;
+    double          area = 0.5 * (da + db) * along;
+    PetscInt        in;
     if (th->q >= 0) continue;
-    /* grain a: outer arc from its incoming hull edge (towards c) ccw to u */
-    if ((other = net->hull_in[th->a]) >= 0) {
-      const double toc[2] = {-net->throat_dir[2 * other], -net->throat_dir[2 * other + 1]};
-      ccw_bisector(toc, u, m);
-    } else {
-      m[0] = u[1];
-      m[1] = -u[0];
+    in = net->hull_in[th->a];
+    if (in >= 0 && net->throat[in].q != th->q) {
+      const PnSide s_in = (PnSide)(-1 - net->throat[in].q);
+      const double *w_in = side_normal[s_in];
+      if (w_in[0] * w[0] + w_in[1] * w[1] == 0) { /* adjacent sides: the corner rectangle */
+        start = w_in;
+        area += to_side(net, s_in, ga) * da;
+      }
     }
-    arc_force(net->grain[th->a].r, m, u, fa);
-    /* grain b: outer arc from the reverse edge (towards a) ccw to its outgoing hull edge */
-    if ((other = net->hull_out[th->b]) >= 0) {
-      const double tod[2] = {net->throat_dir[2 * other], net->throat_dir[2 * other + 1]};
-      ccw_bisector(back, tod, m);
-    } else {
-      m[0] = -back[1];
-      m[1] = back[0];
-    }
-    arc_force(net->grain[th->b].r, back, m, fb);
+    arc_force(ga->r, start, u, &net->exterior_force[4 * t]);
+    arc_force(gb->r, back, w, &net->exterior_force[4 * t + 2]);
+    net->exterior_area[2 * t]     = area;
+    net->exterior_area[2 * t + 1] = 0.5 * ga->r * ga->r * ccw_angle(start, u) + 0.5 * gb->r * gb->r * ccw_angle(back, w);
+    sum += area;
+  }
+  /* Where hull cells were peeled the hull is not convex and the regions
+   * overlap; scaled to the box area the cells leave, they tile it in total. */
+  scale = sum > 0 ? ((net->box[1] - net->box[0]) * (net->box[3] - net->box[2]) - cells_area) / sum : 0;
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    double          area;
+    if (th->q >= 0) continue;
+    area = scale * net->exterior_area[2 * t] - net->exterior_area[2 * t + 1];
+    net->pore_volume[th->p] += area * net->h;
+    net->pore_swept[th->p] += area * net->h;
   }
 }
 
@@ -105,6 +129,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
 {
   const double min_length = 1e-2 * net->r_mean, min_area = 1e-6 * net->r_mean * net->r_mean;
   PetscInt     clamped    = 0;
+  double       cells_area = 0;
 
   PetscFunctionBeginUser;
   for (PetscInt t = 0; t < net->nthroat; t++) {
@@ -141,8 +166,8 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     net->pore_node[2 * p + 1] = ny / m;
     net->pore_area[p]         = 0.5 * area2 - sectors;
     net->pore_swept[p]        = net->pore_area[p] * net->h;
+    cells_area += 0.5 * area2;
   }
-  exterior_forces(net);
   /* Overlapping neighbours: both sectors covered the half-lens inside the
    * cell, so it was subtracted twice. */
   for (PetscInt t = 0; t < net->nthroat; t++) {
@@ -161,6 +186,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     net->pore_volume[p] = net->pore_area[p] * net->h;
   }
   if (clamped) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " pores closed by overlaps were given area %g\n", clamped, min_area));
+  exterior_regions(net, cells_area);
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
     const double   *np = &net->pore_node[2 * th->p];

@@ -39,7 +39,7 @@ struct _p_PnNetwork {
   PnThroat *throat;
 
   /* geometry, refreshed by every update */
-  double *pore_area, *pore_volume, *pore_node; /* node: 2 per pore */
+  double *pore_area, *pore_volume, *pore_node; /* area: of the cell; volume: also the hull pores' outer regions; node: 2 per pore */
   /* Swept volume: cell minus the full grain sectors, i.e. without the
    * overlap correction. Grains keep their volume (an overlap stands for
    * contact deformation), so this, not the exact pore volume, changes by
@@ -49,7 +49,8 @@ struct _p_PnNetwork {
   double *throat_dir;    /* unit vector a -> b, 2 per throat */
   double *corner_force;  /* force per unit p h on the corner's grain, 2 per corner */
   double *exterior_force; /* hull throat: force per unit p h on its grains' outer arcs, a then b, 4 per throat */
-  PetscInt *hull_in, *hull_out; /* scratch, per grain: the hull throat ending / starting there */
+  PetscInt *hull_in; /* scratch, per grain: the hull throat ending there */
+  double   *exterior_area; /* scratch, per throat: outer region polygon and sectors */
   double  r_mean;
 
   /* state */

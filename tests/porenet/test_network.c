@@ -94,17 +94,18 @@ static void uniform_pressure_zero_force(void **state)
   OK(PnPackFree(&pack));
 }
 
-/* Grains keep their volume: under an affine squeeze (angles kept, overlaps
- * growing) the swept volumes change by exactly the change of the cells'
- * area, while the exact pore volume loses less (the growing lenses hand
+/* Grains keep their volume, and the hull pores own the space out to the
+ * box: when the box and the grain centres are squeezed affinely (angles
+ * kept, overlaps growing) the swept volumes change by the change of the box
+ * exactly, while the exact pore volume loses less (the growing lenses hand
  * it solid area that a real, deformed grain would not). */
 static void swept_volume_follows_bulk(void **state)
 {
   PnPack        pack;
   PnNetwork     net;
   PnDisk       *moved;
-  const double  s2 = 0.98 * 0.98;
-  double        swept0 = 0, swept1 = 0, exact0 = 0, exact1 = 0, cells = 0;
+  const double  f = 0.98;
+  double        swept0 = 0, swept1 = 0, exact0 = 0, exact1 = 0, box[4], box_area;
   const double *v;
   (void)state;
   OK(PnPackRandom(1000, 0.5e-4, 1e-4, 0.8, 3, 0.02, &pack));
@@ -114,23 +115,19 @@ static void swept_volume_follows_bulk(void **state)
     swept0 += net->pore_swept[i];
     exact0 += net->pore_volume[i];
   }
-  for (PetscInt p = 0; p < net->npore; p++) {
-    const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
-    for (PetscInt k = 0; k < m; k++) {
-      const PnDisk *a = &pack.disk[net->cell_grain[s + k]], *b = &pack.disk[net->cell_grain[s + (k + 1) % m]];
-      cells += 0.5 * (a->x * b->y - a->y * b->x);
-    }
-  }
+  box_area = (net->box[1] - net->box[0]) * (net->box[3] - net->box[2]);
+  for (int k = 0; k < 4; k++) box[k] = f * net->box[k];
   OK(PetscMalloc1(pack.n, &moved));
-  for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){0.98 * pack.disk[i].x, 0.98 * pack.disk[i].y, pack.disk[i].r};
+  for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){f * pack.disk[i].x, f * pack.disk[i].y, pack.disk[i].r};
+  OK(PnNetworkSetBox(net, box));
   OK(PnNetworkUpdate(net, moved, NULL));
   OK(PnNetworkGetSweptVolumes(net, &v));
   for (PetscInt i = 0; i < net->npore; i++) {
     swept1 += v[i];
     exact1 += net->pore_volume[i];
   }
-  print_message("affine squeeze: swept change %.6g, cells' change %.6g, exact change %.6g (m^3)\n", swept1 - swept0, (s2 - 1) * cells * net->h, exact1 - exact0);
-  assert_true(fabs((swept1 - swept0) - (s2 - 1) * cells * net->h) < 1e-9 * fabs(swept1 - swept0));
+  print_message("affine squeeze: swept change %.6g, box change %.6g, exact change %.6g (m^3)\n", swept1 - swept0, (f * f - 1) * box_area * net->h, exact1 - exact0);
+  assert_true(fabs((swept1 - swept0) - (f * f - 1) * box_area * net->h) < 1e-9 * fabs(swept1 - swept0));
   assert_true(exact1 - exact0 > swept1 - swept0); /* the lenses grew */
   OK(PetscFree(moved));
   OK(PnNetworkDestroy(&net));
