@@ -115,12 +115,14 @@ static void exterior_regions(PnNetwork net, double cells_area)
   /* Where hull cells were peeled the hull is not convex and the regions
    * overlap; scaled to the box area the cells leave, they tile it in total. */
   scale = sum > 0 ? ((net->box[1] - net->box[0]) * (net->box[3] - net->box[2]) - cells_area) / sum : 0;
-  for (PetscInt t = 0; t < net->nthroat; t++) {
+  for (PetscInt t = 0; t < net->nthroat && net->outer_regions; t++) {
     const PnThroat *th = &net->throat[t];
     double          area;
     if (th->q >= 0) continue;
     area = scale * net->exterior_area[2 * t] - net->exterior_area[2 * t + 1];
-    net->pore_volume[th->p] += area * net->h;
+    /* grains across the box side can cover more than the region: the
+     * capacity stays positive, the swept volume keeps the true change */
+    net->pore_volume[th->p] += PetscMax(area, 0) * net->h;
     net->pore_swept[th->p] += area * net->h;
   }
 }

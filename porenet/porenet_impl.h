@@ -28,6 +28,7 @@ struct _p_PnNetwork {
   PnConductanceParams           cpar;
   const PnConductanceModel     *model;
   double    update_tol;   /* tolerated local power-test violation, / r^2 */
+  PetscBool outer_regions; /* the hull pores hold the fluid out to the box */
   double    hull_max_gap; /* widest hull throat kept, in mean diameters */
   PetscBool setup;
 

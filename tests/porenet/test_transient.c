@@ -39,6 +39,7 @@ static double column_error(PetscInt N, PetscInt steps, double tau, double *pout)
   OK(PnNetworkSetDisks(net, pack.n, pack.disk));
   OK(PnNetworkSetBox(net, box));
   OK(PnNetworkSetFromOptions(net));
+  net->outer_regions = PETSC_FALSE; /* the discretisation of the cells alone: the box cuts through the end grains */
   OK(PnNetworkSetBoundary(net, PN_SIDE_XMIN, PN_BC_PRESSURE, 1.0));
   OK(PnNetworkSetUp(net));
   assert_int_equal(net->npore, N);
