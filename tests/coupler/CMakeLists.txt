@@ -3,3 +3,7 @@
 add_executable(test_coupler_bond test_bond.c)
 target_link_libraries(test_coupler_bond PRIVATE coupler PkgConfig::CMOCKA m)
 add_test(NAME coupler_bond COMMAND test_coupler_bond)
+
+# dempore on bad options and inputs, and -help.
+add_test(NAME dempore_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:dempore>)
+set_tests_properties(dempore_bad_input PROPERTIES TIMEOUT 120)

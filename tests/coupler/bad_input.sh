@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# dempore on bad options and inputs: a one-line message naming the option
+# or file, exit status 1, no crash, before any LIGGGHTS work starts.
+set -u
+dempore=$1
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+expect() { # expect <pattern> <args...>
+  local pattern=$1
+  shift
+  out=$("$dempore" -dempore_out "$tmp/out" "$@" 2>&1)
+  rc=$?
+  if [ $rc -eq 0 ] || [ $rc -gt 128 ] || ! grep -q -- "$pattern" <<<"$out"; then
+    echo "FAIL: dempore $* (exit $rc) did not say '$pattern':"
+    echo "$out" | head -5
+    fail=1
+  else
+    echo "ok: dempore $* -> $(grep -m1 -- "$pattern" <<<"$out" | sed 's/^\[0\]PETSC ERROR: //')"
+  fi
+}
+expect "unknown option(s): -dem_grain" -dem_grain 10
+expect "unknown scene 'nope'" -dempore_scene nope
+expect "unknown bond law 'glue'" -bond_law glue
+expect "cannot read the LIGGGHTS input" -dempore_inputs "$tmp/none"
+expect "dem_rmin" -dem_rmin 2e-3 -dem_rmax 1e-3
+expect "drop -porenet_thickness" -porenet_thickness 1e-3
+expect "uniaxial_p_in" -uniaxial_p_in 1e6
+# -help lists the parameters of every part and exits 0
+out=$("$dempore" -help 2>&1)
+for key in -dem_grains -bond_sigma_t -coupler_interval -porenet_viscosity -uniaxial_p_in -dempore_scene; do
+  grep -q -- "$key" <<<"$out" || { echo "FAIL: -help does not list $key"; fail=1; }
+done
+exit $fail
