@@ -66,7 +66,7 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
   PetscCall(DpCouplerFlowStart(dp, 0));
   PetscCall(DpMeasureNetwork(dp, &s->pe));
   s->H0                          = height(dp);
-  s->p0                          = s->pe.alpha * s->q / (s->pe.Kv * s->pe.S);
+  s->p0                          = s->pe.alpha * s->q / (s->pe.Kv * s->pe.S); /* alpha_s = 1 */
   dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v;
   if (dp->rank == 0) {
     PetscCall(PetscSNPrintf(path, sizeof(path), "%s/terzaghi_series.csv", dp->outdir));

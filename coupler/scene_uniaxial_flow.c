@@ -2,16 +2,13 @@
  * pressure cell (side walls and base fixed, no flow through the sides), the
  * top wall held at sigma_v and drained (p = 0), a pressure step p_in at the
  * base at t = 0. The DEM-coupled inflow, outflow and pressure profile are
- * compared with 1D diffusion, c = k / (mu S), S = n / K_f + alpha^2 / K_v,
+ * compared with 1D diffusion, c = k / (mu S), S = n / K_f + alpha / K_v,
  * where the porosity n and the permeability k come from the network, and
  * the drained modulus K_v and the Biot coefficient alpha = dV_pore / dV_bulk
  * from an unloading step of the same sample in the DEM, all measured before
  * the flow starts.
  *
- * Rigid grains give alpha = 1: the network's storage follows the swept
- * pore volume (porenet.h), which changes with the bulk volume whatever the
- * overlaps do, and a uniform pore pressure moves no grain, so 1/M = n / K_f.
- * The measured alpha checks that the hull and the walls keep to it. */
+ * Why alpha: see scene_util.h. */
 #include <math.h>
 
 #include "scene_util.h"

@@ -107,7 +107,7 @@ PetscErrorCode DpMeasureNetwork(DpCoupler dp, DpPoroelastic *pe)
   pe->k  = buf[1];
   pe->mu = buf[3];
   pe->Kf = buf[4];
-  pe->S  = pe->n / pe->Kf + pe->alpha * pe->alpha / pe->Kv;
+  pe->S  = pe->n / pe->Kf + pe->alpha / pe->Kv;
   pe->c  = pe->k / (pe->mu * pe->S);
   PetscCall(PetscPrintf(dp->comm,
                         "sample: H %.4g mm, W %.4g mm, porosity %.4f, k %.4g m^2, drained K_v %.4g Pa (reload %.4g), Biot alpha %.4f; mu %g Pa s, K_f %g Pa -> S %.4g 1/Pa, c %.4g m^2/s, H^2/c %.4g s (%.0f DEM steps)\n",

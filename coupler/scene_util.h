@@ -1,5 +1,15 @@
 /* What the poromechanics scenes share: the drained properties of the
- * prepared sample measured in the DEM and the network, and a 1D fit. */
+ * prepared sample measured in the DEM and the network, and a 1D fit.
+ *
+ * Storage: S = n / K_f + alpha_v alpha_s / K_v. The stress coefficient
+ * alpha_s is 1, because a uniform pore pressure loads no grain (porenet's
+ * arcs close around every grain), so the effective stress is sigma - p.
+ * The volume coefficient alpha_v = dV_pore / dV_bulk is measured: the swept
+ * pore volume excludes the fluid between the hull and the walls (porenet's
+ * outer regions are off), so alpha_v < 1 on small samples (0.80 on 200
+ * grains). Measured with alpha_v^2 instead, c came out 1.5x too large
+ * against the DEM; with alpha_v alpha_s the Skempton coefficient predicted
+ * is 1 / alpha_s = 1, and measured 1.0035. */
 #ifndef DP_SCENE_UTIL_H
 #define DP_SCENE_UTIL_H
 #include "coupler_impl.h"
@@ -7,10 +17,10 @@
 typedef struct {
   double H, W;         /* sample height and width between the walls (m) */
   double Kv, Kv_reload; /* drained oedometric modulus on unloading, reloading (Pa) */
-  double alpha;        /* Biot coefficient dV_pore / dV_bulk (drained) */
+  double alpha;        /* Biot coefficient of volume, dV_pore / dV_bulk (drained) */
   double n, k;         /* porosity, permeability across y (m^2), from the network */
   double mu, Kf;       /* brine viscosity (Pa s) and bulk modulus (Pa) */
-  double S, c;         /* storage n / K_f + alpha^2 / K_v (1/Pa), c = k / (mu S) (m^2/s) */
+  double S, c;         /* storage n / K_f + alpha / K_v (1/Pa), c = k / (mu S) (m^2/s) */
 } DpPoroelastic;
 
 /* Oedometric cell: side walls and base fixed, the top wall stress

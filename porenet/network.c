@@ -40,7 +40,7 @@ PetscErrorCode PnNetworkCreate(PnNetwork *net)
   n->cpar.min_gap         = 0;
   n->update_tol           = 1e-2;
   n->hull_max_gap         = 1.0;
-  n->outer_regions        = PETSC_TRUE;
+  n->outer_regions        = PETSC_FALSE;
   n->pc_reuse_max         = 10;
   n->true_residual_check  = PETSC_TRUE;
   PetscCall(PnConductanceModelFind("aperture", &n->model));
@@ -308,7 +308,7 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
   }
   PetscCall(PetscOptionsReal("-porenet_update_tol", "Tolerated violation of the local power test (/ r_mean^2) before a rebuild", NULL, net->update_tol,
                              &net->update_tol, NULL));
-  PetscCall(PetscOptionsBool("-porenet_outer_regions", "The hull pores hold the fluid between the hull and the box (walls); off: cells only", NULL, net->outer_regions,
+  PetscCall(PetscOptionsBool("-porenet_outer_regions", "The hull pores also hold the fluid between the hull and the box (experimental: its share changes in jumps when the hull changes, which was measured to destabilise a coupled run)", NULL, net->outer_regions,
                              &net->outer_regions, NULL));
   PetscCall(PetscOptionsReal("-porenet_hull_max_gap", "Peel hull cells whose hull throat is wider than this many mean diameters", NULL,
                              net->hull_max_gap, &net->hull_max_gap, NULL));

@@ -110,6 +110,7 @@ static void swept_volume_follows_bulk(void **state)
   (void)state;
   OK(PnPackRandom(1000, 0.5e-4, 1e-4, 0.8, 3, 0.02, &pack));
   net = network_on(&pack);
+  net->outer_regions = PETSC_TRUE;
   OK(PnNetworkSetUp(net));
   for (PetscInt i = 0; i < net->npore; i++) {
     swept0 += net->pore_swept[i];
