@@ -15,7 +15,7 @@ typedef struct {
   char      pack[PETSC_MAX_PATH_LEN], out[PETSC_MAX_PATH_LEN];
   double    box[4], dx, c_start, c_step, c_max, c_tol, sw_jump, snap[64];
   PetscInt  nsnap;
-  PetscBool has_box, guess;
+  PetscBool has_box, guess, hdf5;
   PqsSide   inlet, outlet;
   PqsParams par;
 } Options;
@@ -67,6 +67,7 @@ static PetscErrorCode GetOptions(Options *o, PetscBool *help)
                                   &o->nsnap, &set));
   if (!set) o->nsnap = 0;
   PetscCall(PetscOptionsString("-pqs_out", "output directory", NULL, o->out, o->out, sizeof(o->out), NULL));
+  PetscCall(PetscOptionsBool("-pqs_hdf5", "write DIR/pqs.h5: level set, mask and disks after every converged step", NULL, o->hdf5, &o->hdf5, NULL));
   PetscOptionsEnd();
   PetscCall(PetscOptionsHasHelp(NULL, help));
   if (*help) PetscFunctionReturn(0);
@@ -111,14 +112,54 @@ static PetscErrorCode Snapshot(PqsSolver s, const Options *o, PetscInt step, dou
   PetscFunctionReturn(0);
 }
 
+/* A step refinement trigger: Sw drops by more than sw_jump, or the NW
+ * reaches the outlet for the first time. */
+static PetscBool Jumped(const Options *o, const PqsStepInfo *prev, double sw, PetscBool percolated)
+{
+  return (PetscBool)(prev->sw - sw > o->sw_jump || (percolated && !prev->percolated));
+}
+
+/* The next curvature to relax at, on the way to target. Relaxations that
+ * flood a jump are the expensive ones and bisection pays one per halving
+ * that lands above the jump, so the jump is first located on the
+ * geometric estimate (PqsSolverPredict, no relaxation): the trial is the
+ * lower end of the predicted c_tol bracket and *hi its upper end, so that
+ * in the usual case one cheap relaxation below and one flood above the
+ * jump resolve it. The level set decides: where it jumps elsewhere than
+ * predicted, the caller's bisection takes over. Without a predicted jump,
+ * or one within c_tol of prev (no information), the trial is target. */
+static PetscErrorCode Trial(PqsSolver s, const Options *o, const PqsStepInfo *prev, double target, double *hi, double *trial)
+{
+  double    lo = prev->curvature, up = target, sw;
+  PetscBool perc;
+
+  PetscFunctionBeginUser;
+  *trial = target;
+  if (!o->guess || target - lo <= o->c_tol * target) PetscFunctionReturn(0);
+  PetscCall(PqsSolverPredict(s, target, &sw, &perc));
+  if (!Jumped(o, prev, sw, perc)) PetscFunctionReturn(0);
+  while (up - lo > o->c_tol * up) {
+    const double mid = 0.5 * (lo + up);
+    PetscCall(PqsSolverPredict(s, mid, &sw, &perc));
+    if (Jumped(o, prev, sw, perc)) up = mid;
+    else lo = mid;
+  }
+  if (lo > prev->curvature) {
+    *trial = lo;
+    *hi    = up;
+  }
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode Run(void)
 {
   Options     o;
   PnPack      pack;
   PqsSolver   s = NULL;
+  PqsH5       h5 = NULL;
   PqsStepInfo prev, info;
   PetscBool   help, snapped[64] = {PETSC_FALSE};
-  double      box[4], rmin = INFINITY, gap, perc_c = -1, next;
+  double      box[4], rmin = INFINITY, gap, perc_c = -1, next, hi = INFINITY, trial;
   PetscInt    gi, gj, step = 0, ndisk;
   FILE       *csv;
   char        path[PETSC_MAX_PATH_LEN + 32];
@@ -157,6 +198,10 @@ static PetscErrorCode Run(void)
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "pqs: C from %g to %g step %g (refined to %g relative where Sw drops by > %g), C_kin %g, tol %g, sw_tol %g\n",
                         o.c_start, o.c_max, o.c_step, o.c_tol, o.sw_jump, o.par.ckin, o.par.tol, o.par.sw_tol));
   fprintf(csv, "curvature,sw,percolated,iterations,moved,residual,converged,seconds\n");
+  if (o.hdf5) {
+    PetscCall(PetscSNPrintf(path, sizeof(path), "%s/pqs.h5", o.out));
+    PetscCall(PqsH5Create(path, s, &h5));
+  }
 
   PetscCall(PqsSolverStep(s, o.c_start, o.guess, &prev));
   next = o.c_start;
@@ -178,24 +223,30 @@ static PetscErrorCode Run(void)
       snap   = PETSC_TRUE;
     }
     if (snap) PetscCall(Snapshot(s, &o, step, r->curvature));
+    if (h5) PetscCall(PqsH5WriteStep(h5, s, step, r));
     step++;
     prev = info;
     if (next <= prev.curvature * (1 + 1e-12)) next += o.c_step;
     if (next > o.c_max * (1 + 1e-12)) break;
-    /* try the whole way to the next grid curvature; where the saturation
-     * jumps or percolation first happens, halve the step until it is
-     * below c_tol, so the critical curvature is bracketed that finely */
+    if (hi <= prev.curvature * (1 + 1e-12)) hi = INFINITY;
+    /* where the saturation jumps or percolation first happens, the step is
+     * bisected until it is below c_tol, so the critical curvature is
+     * bracketed that finely. hi, the lowest curvature seen to jump from
+     * the accepted state, is kept across accepted steps: a trial that does
+     * not jump moves the lower end up and the next trial halves [prev, hi]
+     * instead of flooding at the grid curvature again */
+    PetscCall(Trial(s, &o, &prev, PetscMin(next, hi), &hi, &trial));
     PetscCall(PqsSolverSave(s));
-    for (double trial = next;;) {
-      PetscBool jump;
+    for (;;) {
       PetscCall(PqsSolverStep(s, trial, o.guess, &info));
-      jump = (PetscBool)(prev.sw - info.sw > o.sw_jump || (info.percolated && !prev.percolated));
-      if (!jump || trial - prev.curvature <= o.c_tol * trial) break;
+      if (!Jumped(&o, &prev, info.sw, info.percolated) || trial - prev.curvature <= o.c_tol * trial) break;
+      hi = trial;
       PetscCall(PqsSolverRestore(s));
       trial = 0.5 * (prev.curvature + trial);
     }
   }
   fclose(csv);
+  PetscCall(PqsH5Destroy(&h5));
   PetscCall(PqsSolverDestroy(&s));
   if (perc_c > 0) PetscCall(PetscPrintf(PETSC_COMM_SELF, "percolation_curvature=%.6g\n", perc_c));
   else PetscCall(PetscPrintf(PETSC_COMM_SELF, "percolation_curvature=none\n"));

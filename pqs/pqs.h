@@ -117,6 +117,12 @@ PetscErrorCode PqsSolverStep(PqsSolver s, double c, PetscBool use_guess, PqsStep
 /* Relax at curvature c from the current phi without guess, trapping
  * update or grain motion (used by Step and by tests). */
 PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info);
+/* The geometric estimate alone at curvature c from the current state
+ * (trapping as a step would take it, then the guess, no relaxation): its
+ * saturation and whether it percolates; phi is left as it was. Costs one
+ * distance transform, so the step refinement can locate a jump with it
+ * before it pays for level-set relaxations. */
+PetscErrorCode PqsSolverPredict(PqsSolver s, double c, double *sw, PetscBool *percolated);
 /* Save / restore phi, the disks and the trapped masks (for bisection). */
 PetscErrorCode PqsSolverSave(PqsSolver s);
 PetscErrorCode PqsSolverRestore(PqsSolver s);
@@ -126,7 +132,14 @@ PetscErrorCode PqsSolverPercolated(PqsSolver s, PetscBool *perc);
 /* Recompute the trapped masks from the current phi. */
 PetscErrorCode PqsSolverUpdateTrapping(PqsSolver s);
 
-/* ---- output (png.c) ---- */
+/* ---- output (png.c, h5.c) ---- */
 PetscErrorCode PqsWritePNG(PqsSolver s, const char *path);
+/* One HDF5 file per run: grid attributes at the root, then per converged
+ * step a group step_NNNN with phi, psi (interior cells, [y][x]), the disks
+ * and the step's curvature, sw and percolated; flushed after each step. */
+typedef struct _p_PqsH5 *PqsH5;
+PetscErrorCode PqsH5Create(const char *path, PqsSolver s, PqsH5 *h);
+PetscErrorCode PqsH5WriteStep(PqsH5 h, PqsSolver s, PetscInt step, const PqsStepInfo *info);
+PetscErrorCode PqsH5Destroy(PqsH5 *h);
 
 #endif

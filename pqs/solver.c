@@ -676,6 +676,21 @@ PetscErrorCode PqsSolverStep(PqsSolver s, double c, PetscBool use_guess, PqsStep
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode PqsSolverPredict(PqsSolver s, double c, double *sw, PetscBool *percolated)
+{
+  const PetscInt N = PqsSize(&s->g);
+
+  PetscFunctionBeginUser;
+  /* phi0 is only a stage buffer inside a relaxation, free here */
+  PetscCall(PetscArraycpy(s->phi0, s->phi, N));
+  PetscCall(PqsSolverUpdateTrapping(s));
+  PetscCall(Guess(s, c));
+  PetscCall(PqsSolverSaturation(s, sw, NULL));
+  PetscCall(PqsSolverPercolated(s, percolated));
+  PetscCall(PetscArraycpy(s->phi, s->phi0, N));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PqsSolverSave(PqsSolver s)
 {
   const PetscInt N = PqsSize(&s->g);

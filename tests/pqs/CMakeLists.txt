@@ -7,7 +7,8 @@ target_link_libraries(test_pqs_kernels PRIVATE pqslib PkgConfig::CMOCKA)
 add_test(NAME pqs_kernels COMMAND test_pqs_kernels)
 
 add_executable(test_pqs_solver test_solver.c)
-target_link_libraries(test_pqs_solver PRIVATE pqslib PkgConfig::CMOCKA)
+target_link_libraries(test_pqs_solver PRIVATE pqslib PkgConfig::CMOCKA PkgConfig::HDF5)
+# trapping and the HDF5 round trip
 add_test(NAME pqs_trapping COMMAND test_pqs_solver)
 
 set(PQS_EXE $<TARGET_FILE:pqs>)

@@ -124,7 +124,7 @@ unknown)
   ;;
 help)
   "$pqs" -help > out.txt 2>&1 || fail "-help failed"
-  for k in pqs_pack pqs_box pqs_dx pqs_cells_per_radius pqs_inlet pqs_outlet pqs_c_start pqs_c_step pqs_c_max pqs_ckin pqs_tol pqs_out; do
+  for k in pqs_pack pqs_box pqs_dx pqs_cells_per_radius pqs_inlet pqs_outlet pqs_c_start pqs_c_step pqs_c_max pqs_ckin pqs_tol pqs_out pqs_hdf5; do
     grep -q -- "-$k" out.txt || fail "-help does not list -$k"
   done
   echo "ok: -help lists every option"

@@ -7,6 +7,10 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+#include <hdf5.h>
 
 #include "pqs.h"
 
@@ -105,12 +109,58 @@ static void test_free_blob_grows(void **state)
   PqsSolverDestroy(&s);
 }
 
+/* HDF5 output: what is read back from step_0000 is the solver's state,
+ * bit for bit (doubles are stored as doubles), with the step's curvature. */
+static void test_hdf5_roundtrip(void **state)
+{
+  PqsSolver      s = make();
+  PqsStepInfo    info;
+  PqsH5          h5;
+  const PqsGrid *g;
+  const double  *phi, *psi;
+  char           path[] = "/tmp/pqs_h5_XXXXXX";
+  double        *buf, c = 0;
+  hid_t          file, set, attr;
+  int            fd = mkstemp(path);
+  (void)state;
+  assert_true(fd >= 0);
+  close(fd);
+  assert_int_equal(PqsSolverStep(s, 5, PETSC_TRUE, &info), 0);
+  assert_int_equal(PqsH5Create(path, s, &h5), 0);
+  assert_int_equal(PqsH5WriteStep(h5, s, 0, &info), 0);
+  assert_int_equal(PqsH5Destroy(&h5), 0);
+  PqsSolverGetGrid(s, &g);
+  PqsSolverGetFields(s, &phi, &psi);
+  buf  = malloc(sizeof(double) * g->nx * g->ny);
+  file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  assert_true(file >= 0);
+  for (int f = 0; f < 2; f++) {
+    const double *want = f ? psi : phi;
+    set                = H5Dopen2(file, f ? "step_0000/psi" : "step_0000/phi", H5P_DEFAULT);
+    assert_true(set >= 0);
+    assert_true(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0);
+    H5Dclose(set);
+    for (PetscInt j = 0; j < g->ny; j++)
+      for (PetscInt i = 0; i < g->nx; i++) assert_true(buf[j * g->nx + i] == want[PqsIdx(g, i, j)]);
+  }
+  attr = H5Aopen_by_name(file, "step_0000", "curvature", H5P_DEFAULT, H5P_DEFAULT);
+  assert_true(attr >= 0);
+  assert_true(H5Aread(attr, H5T_NATIVE_DOUBLE, &c) >= 0);
+  H5Aclose(attr);
+  assert_true(c == 5);
+  H5Fclose(file);
+  free(buf);
+  remove(path);
+  PqsSolverDestroy(&s);
+}
+
 int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_trapped_nw_blob),
     cmocka_unit_test(test_trapped_wetting_pocket),
     cmocka_unit_test(test_free_blob_grows),
+    cmocka_unit_test(test_hdf5_roundtrip),
   };
   int rc;
   if (PetscInitialize(&argc, &argv, NULL, NULL)) return 1;
