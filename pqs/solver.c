@@ -285,8 +285,12 @@ PetscErrorCode PqsSolverUpdateTrapping(PqsSolver s)
   PetscFunctionReturn(0);
 }
 
-/* Cells that evolve: within band cells of the interface (a sign change
- * between 4-neighbours), not trapped, not deep inside a solid. The band is
+/* Cells that evolve: within band cells of the free interface (a sign
+ * change between two 4-neighbours that are both outside the solids), not
+ * trapped, not deep inside a solid. Where the NW lies on a grain the mask
+ * holds it (phi = psi, and the grain's own curvature keeps the NW there),
+ * so that boundary is left out: after a flood it is most of the pore
+ * surface, and banding it made the band most of the domain. The band is
  * found by distance in cells, not by |phi|, because away from the
  * interface phi need not be a distance (the guess only lowers it). */
 static PetscErrorCode BuildBand(PqsSolver s)
@@ -301,7 +305,13 @@ static PetscErrorCode BuildBand(PqsSolver s)
     for (PetscInt i = 0; i < g->nx; i++) {
       const PetscInt k  = PqsIdx(g, i, j);
       const PetscBool n = (PetscBool)(s->phi[k] < 0);
-      if (n == (s->phi[k + 1] < 0) && n == (s->phi[k - 1] < 0) && n == (s->phi[k + sy] < 0) && n == (s->phi[k - sy] < 0)) continue;
+      PetscBool       seed = PETSC_FALSE;
+      if (s->psi[k] >= 0) continue;
+      for (int o = 0; o < 4; o++) {
+        const PetscInt m = k + (o == 0 ? 1 : o == 1 ? -1 : o == 2 ? sy : -sy);
+        if (n != (s->phi[m] < 0) && s->psi[m] < 0) seed = PETSC_TRUE;
+      }
+      if (!seed) continue;
       for (PetscInt jj = PetscMax(0, j - w); jj <= PetscMin(g->ny - 1, j + w); jj++)
         for (PetscInt ii = PetscMax(0, i - w); ii <= PetscMin(g->nx - 1, i + w); ii++) {
           const PetscInt m = PqsIdx(g, ii, jj);
