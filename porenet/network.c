@@ -236,6 +236,14 @@ PetscErrorCode PnNetworkSetFluid(PnNetwork net, double viscosity, double bulk_mo
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode PnNetworkSetSkeletonCompressibility(PnNetwork net, double beta)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(beta >= 0 && PetscIsNormalReal(beta + 1), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "skeleton compressibility %g must be finite and >= 0", beta);
+  net->skeleton_compressibility = beta;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PnNetworkGetFluid(PnNetwork net, double *viscosity, double *bulk_modulus)
 {
   PetscFunctionBeginUser;
@@ -308,6 +316,10 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
   }
   PetscCall(PetscOptionsReal("-porenet_update_tol", "Tolerated violation of the local power test (/ r_mean^2) before a rebuild", NULL, net->update_tol,
                              &net->update_tol, NULL));
+  PetscCall(PetscOptionsReal("-porenet_skeleton_compressibility",
+                             "Transient: pore volumes are predicted to grow by V beta dp with the step's pressure change (beta ~ alpha^2 / K_drained, 1/Pa); stabilises long coupling intervals",
+                             NULL, net->skeleton_compressibility, &net->skeleton_compressibility, NULL));
+  PetscCheck(net->skeleton_compressibility >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_skeleton_compressibility must be >= 0");
   PetscCall(PetscOptionsBool("-porenet_outer_regions", "The hull pores also hold the fluid between the hull and the box (experimental: its share changes in jumps when the hull changes, which was measured to destabilise a coupled run)", NULL, net->outer_regions,
                              &net->outer_regions, NULL));
   PetscCall(PetscOptionsReal("-porenet_hull_max_gap", "Peel hull cells whose hull throat is wider than this many mean diameters", NULL,

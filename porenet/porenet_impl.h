@@ -29,6 +29,7 @@ struct _p_PnNetwork {
   const PnConductanceModel     *model;
   double    update_tol;   /* tolerated local power-test violation, / r^2 */
   PetscBool outer_regions; /* the hull pores hold the fluid out to the box */
+  double    skeleton_compressibility; /* beta (1/Pa) of the transient's skeleton predictor; 0: none */
   double    hull_max_gap; /* widest hull throat kept, in mean diameters */
   PetscBool setup;
 

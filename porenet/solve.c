@@ -182,7 +182,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
   PetscScalar    *a, *b;
   PetscInt       *sealed       = net->sealed;
   /* PETSC_INFINITY is finite (PETSC_MAX_REAL / 4): test against it, not isinf */
-  const PetscBool compressible = dt > 0 && net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
+  const PetscBool compressible = dt > 0 && (net->Kf < PETSC_INFINITY || net->skeleton_compressibility > 0) ? PETSC_TRUE : PETSC_FALSE;
 
   PetscFunctionBeginUser;
   PetscCall(MatSeqAIJGetArray(net->A, &a));
@@ -208,7 +208,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
   *nsealed = 0;
   if (compressible)
     for (PetscInt i = 0; i < net->npore; i++) {
-      const double c = net->pore_volume[i] / (net->Kf * dt);
+      const double c = net->pore_volume[i] * (1 / net->Kf + net->skeleton_compressibility) / dt;
       a[net->diag_pos[i]] += c;
       b[i] += c * net->pressure[i];
     }
@@ -342,9 +342,13 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   } else if (its > 2 * net->pc_iterations_ref + 4) net->pc_age = net->pc_reuse_max; /* reuse no longer pays */
   net->pc_age++;
   PetscCall(VecGetArray(net->x, &x));
+  /* The skeleton predictor stored V beta dp of this step's pressure change
+   * already; the next step's source counts only what the pores' actual
+   * volume change adds to it, so the sum over steps is the actual change. */
+  for (PetscInt i = 0; i < net->npore; i++)
+    net->volume_prev[i] = net->pore_swept[i] + (dt > 0 ? net->pore_volume[i] * net->skeleton_compressibility * (x[i] - net->pressure[i]) : 0);
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));
   PetscCall(VecRestoreArray(net->x, &x));
-  PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
   net->have_volume_prev = PETSC_TRUE;
   PetscFunctionReturn(0);
 }

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Speed against error: the uniaxial flow test (cases/uniaxial_flow) at
+# coupling intervals of 1000, 100, 10 and 1 DEM steps. Prints one row per
+# interval: wall time, the coupler's share, and the errors against 1D
+# diffusion. Override the intervals with INTERVALS="10 100".
+#   cases/coupling_interval/run.sh [dempore options]  -> table on stdout, runs in out/
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/../.." && pwd)
+"$top/setup.sh" >/dev/null
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+mkdir -p "$here/out"
+printf "%-9s %9s %9s %9s %9s %9s %9s\n" interval wall_s coupler err_qin err_qout err_p c_fit/c
+for n in ${INTERVALS:-1000 100 10 1}; do
+  out="$here/out/interval_$n"
+  mkdir -p "$out"
+  start=$(date +%s.%N)
+  "$top/build/coupler/dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -coupler_interval "$n" -dempore_out "$out" "$@" >"$out/run.log" 2>&1
+  end=$(date +%s.%N)
+  last=$(grep '^k=' "$out/run.log")
+  share=$(grep '^t ' "$out/run.log" | tail -1 | sed 's/.*coupler *//')
+  get() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<" $last"; }
+  awk -v n="$n" -v t="$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" -v share="$share" -v ei="$(get err_qin)" -v eo="$(get err_qout)" \
+    -v ep="$(get err_p)" -v cf="$(get c_fit)" -v c="$(get c)" 'BEGIN { printf "%-9s %9.1f %9s %9.4f %9.4f %9.4f %9.4f\n", n, t, share, ei, eo, ep, cf / c }'
+done

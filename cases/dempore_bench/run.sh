@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# dempore cost against size: for each sample size, prepare the sample, hold
+# it with the flow on for STEPS DEM steps at -coupler_interval 10, and
+# split the time with the PETSc log events (DESIGN 8): DEM step (LIGGGHTS
+# plus the per-step callback), the per-step bonds and walls, and the
+# coupling step's stages (update, geometry, assembly, solve, forces).
+#   SIZES="1000 10000" STEPS=2000 cases/dempore_bench/run.sh [dempore options]
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/../.." && pwd)
+"$top/setup.sh" >/dev/null
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+steps=${STEPS:-2000}
+mkdir -p "$here/out"
+printf "%8s %11s %11s %12s %11s %9s %9s %9s %9s %9s\n" grains "DEM us/st" "bonds us/st" "couple ms" "us/grain" update geometry assemble solve forces
+for n in ${SIZES:-1000 10000}; do
+  out="$here/out/n$n"
+  mkdir -p "$out"
+  "$top/build/coupler/dempore" -dempore_scene hold -dem_grains "$n" -dem_youngs 1e8 -coupler_interval 10 -coupler_steps "$steps" \
+    -coupler_report "$steps" -dempore_out "$out" -log_view "$@" >"$out/run.log" 2>&1
+  # Event lines: name count ratio time ...; the scene's steps are the last
+  # `steps` of DpBondsWalls' count, the coupling steps DpCouple's.
+  awk -v n="$n" -v steps="$steps" '
+    $1 == "DpBondsWalls" { bw = $4; bwc = $2 }
+    $1 == "DpCouple"     { cp = $4; cpc = $2 }
+    $1 == "PnUpdate"     { up = $4 } $1 == "PnGeometry" { ge = $4 } $1 == "PnAssemble" { as = $4 }
+    $1 == "PnSolve"      { so = $4 } $1 == "PnForces" { fo = $4 }
+    /Loop time of/       { loop = $4; lsteps = $9 }
+    END {
+      printf "%8d %11.2f %11.2f %12.3f %11.3f %9.3f %9.3f %9.3f %9.3f %9.3f\n", n, 1e6 * loop / lsteps, 1e6 * bw / bwc, 1e3 * cp / cpc,
+        1e6 * cp / cpc / n, 1e3 * up / cpc, 1e3 * ge / cpc, 1e3 * as / cpc, 1e3 * so / cpc, 1e3 * fo / cpc
+    }' "$out/run.log" "$out/liggghts.log"
+done
+echo "(stage columns: ms per coupling step; DEM us/st: LIGGGHTS loop time per step of the last run, callback included)"
