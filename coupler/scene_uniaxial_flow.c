@@ -132,19 +132,26 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
   if (dp->rank == 0) {
     FluxFit      in = {s, 1}, out = {s, 2};
     const double err_in = flux_error(s->pe.c, &in), err_out = flux_error(s->pe.c, &out);
-    double       k_back, c_fit;
+    double       k_back, k_end, kx, c_fit;
     PetscCheck(s->rec.nrow > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "uniaxial-flow: no report was made (-coupler_steps < -coupler_report)");
-    /* The final outflow gives k back, the outflow curve gives c. */
-    k_back = s->rec.v[3 * (s->rec.nrow - 1) + 2] * s->pe.mu * s->pe.H / (s->p_in * s->area);
+    /* The final mean of inflow and outflow gives k back (their difference
+     * is what the skeleton still stores or releases as it creeps); the
+     * outflow curve gives c. */
+    k_back = 0.5 * (s->rec.v[3 * (s->rec.nrow - 1) + 1] + s->rec.v[3 * (s->rec.nrow - 1) + 2]) * s->pe.mu * (dp->walls.pos[PN_SIDE_YMAX] - dp->walls.pos[PN_SIDE_YMIN]) /
+             (s->p_in * s->area);
     c_fit  = DpMinimizeLog(flux_error, &out, s->pe.c / 4, s->pe.c * 4);
+    /* The flow itself changes the sample (lower effective stress, wider
+     * gaps): the network's permeability now is what the final flow checks. */
+    PetscCall(PnNetworkPermeability(dp->net, &kx, &k_end));
     fclose(s->series);
     fclose(s->profile);
     s->series = s->profile = NULL;
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "uniaxial-flow: max error vs 1D diffusion (T >= %g): inflow %.4f, outflow %.4f (of the steady rate), pressure %.4f (of p_in)\n",
                           s->T_min, err_in, err_out, s->err_p));
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "uniaxial-flow: k from the network %.5g m^2, from the final outflow %.5g m^2; c predicted %.5g, fitted to the outflow %.5g m^2/s (ratio %.4f)\n",
-                          s->pe.k, k_back, s->pe.c, c_fit, c_fit / s->pe.c));
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "k=%.6g k_back=%.6g Kv=%.6g alpha=%.6g n=%.6g c=%.6g c_fit=%.6g err_qin=%.6g err_qout=%.6g err_p=%.6g\n", s->pe.k, k_back,
+    PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                          "uniaxial-flow: k from the network %.5g m^2 at the start, %.5g at the end, from the final flow %.5g m^2; c predicted %.5g, fitted to the outflow %.5g m^2/s (ratio %.4f)\n",
+                          s->pe.k, k_end, k_back, s->pe.c, c_fit, c_fit / s->pe.c));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "k=%.6g k_end=%.6g k_back=%.6g Kv=%.6g alpha=%.6g n=%.6g c=%.6g c_fit=%.6g err_qin=%.6g err_qout=%.6g err_p=%.6g\n", s->pe.k, k_end, k_back,
                           s->pe.Kv, s->pe.alpha, s->pe.n, s->pe.c, c_fit, err_in, err_out, s->err_p));
   }
   PetscCall(DpTableFree(&s->rec));

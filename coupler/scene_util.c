@@ -109,13 +109,6 @@ PetscErrorCode DpMeasureNetwork(DpCoupler dp, DpPoroelastic *pe)
   pe->Kf = buf[4];
   pe->S  = pe->n / pe->Kf + pe->alpha / pe->Kv;
   pe->c  = pe->k / (pe->mu * pe->S);
-  /* The network's skeleton predictor from the measured skeleton: a pore
-   * grows by alpha / (n K_v) of its volume per pascal (porenet.h). */
-  {
-    PetscBool user;
-    PetscCall(PetscOptionsHasName(NULL, NULL, "-porenet_skeleton_compressibility", &user));
-    if (!user && dp->rank == 0) PetscCall(PnNetworkSetSkeletonCompressibility(dp->net, pe->alpha / (pe->n * pe->Kv)));
-  }
   PetscCall(PetscPrintf(dp->comm,
                         "sample: H %.4g mm, W %.4g mm, porosity %.4f, k %.4g m^2, drained K_v %.4g Pa (reload %.4g), Biot alpha %.4f; mu %g Pa s, K_f %g Pa -> S %.4g 1/Pa, c %.4g m^2/s, H^2/c %.4g s (%.0f DEM steps)\n",
                         1e3 * pe->H, 1e3 * pe->W, pe->n, pe->k, pe->Kv, pe->Kv_reload, pe->alpha, pe->mu, pe->Kf, pe->S, pe->c, pe->H * pe->H / pe->c,

@@ -15,7 +15,11 @@ for n in ${INTERVALS:-1000 100 10 1}; do
   out="$here/out/interval_$n"
   mkdir -p "$out"
   start=$(date +%s.%N)
-  "$top/build/coupler/dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -coupler_interval "$n" -dempore_out "$out" "$@" >"$out/run.log" 2>&1
+  if ! "$top/build/coupler/dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -coupler_interval "$n" -dempore_out "$out" "$@" >"$out/run.log" 2>&1; then
+    printf "%-9s failed at step %s: %s\n" "$n" "$(grep '^t ' "$out/run.log" | tail -1 | awk '{print $5}')" \
+      "$(grep -m1 -A2 'Error Message' "$out/run.log" | tail -1 | sed 's/^\[0\]PETSC ERROR: //')"
+    continue
+  fi
   end=$(date +%s.%N)
   last=$(grep '^k=' "$out/run.log")
   share=$(grep '^t ' "$out/run.log" | tail -1 | sed 's/.*coupler *//')

@@ -11,3 +11,20 @@ set_tests_properties(dempore_bad_input PROPERTIES TIMEOUT 120)
 # One rank and two ranks agree (within the round-off a granular pack amplifies).
 add_test(NAME dempore_ranks_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_agree.sh $<TARGET_FILE:dempore>)
 set_tests_properties(dempore_ranks_agree PROPERTIES TIMEOUT 300)
+
+# Uniaxial flow to steady state (T = 6) on 200 bonded grains: the mean of
+# final inflow and outflow gives the permeability of the network as it is
+# then (k_end) to 1e-3 (measured 1.3e-4: the steady flux is exact up to the
+# skeleton's remaining creep, which the mean of the two cancels where the
+# flow is uniform). Fast diffusion (mu 0.02) keeps it under a minute; the
+# transient itself is checked at the case's scale (cases/uniaxial_flow).
+add_test(NAME dempore_uniaxial_steady COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore> "k_back/k_end~0.001" --
+         -dem_grains 200 -dem_youngs 1e8 -porenet_viscosity 0.02 -coupler_steps 300000 -coupler_report 10000 -uniaxial_drained_steps 20000)
+set_tests_properties(dempore_uniaxial_steady PROPERTIES TIMEOUT 300)
+
+# Terzaghi at the case's scale with the issue's targets: max |U - U_theory|
+# <= 0.01 over 0.01 <= T_v <= 2 and c_v within 5 % of the prediction. Not
+# met today (0.072 and 0.90, see README); labelled long (about 4 minutes).
+add_test(NAME dempore_terzaghi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore> "err_U<0.01 cv_fit/cv~0.05" --
+         -options_file ${CMAKE_SOURCE_DIR}/cases/terzaghi/case.opts)
+set_tests_properties(dempore_terzaghi PROPERTIES TIMEOUT 1200 LABELS long)
