@@ -153,6 +153,19 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
     PetscBool own_h;
     PetscCall(PetscOptionsHasName(NULL, NULL, "-porenet_thickness", &own_h));
     PetscCheck(!own_h, dp->comm, PETSC_ERR_ARG_WRONG, "dempore sets the pore network's thickness from -dem_thickness; drop -porenet_thickness");
+    /* The coupling solves one slowly changing matrix many times: CG on a
+     * reused sparse Cholesky factor (CHOLMOD) costs a tenth of BoomerAMG
+     * there (0.15 against 1.4 ms per solve at 1e3 grains, measured with
+     * cases/dempore_bench), so it is dempore's default unless the options
+     * choose another preconditioner. */
+    PetscBool pc_given, reuse_given;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-pc_type", &pc_given));
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-porenet_pc_reuse", &reuse_given));
+    if (!pc_given) {
+      PetscCall(PetscOptionsSetValue(NULL, "-pc_type", "cholesky"));
+      PetscCall(PetscOptionsSetValue(NULL, "-pc_factor_mat_solver_type", "cholmod"));
+    }
+    if (!reuse_given) PetscCall(PetscOptionsSetValue(NULL, "-porenet_pc_reuse", "50"));
     PetscCall(PnNetworkCreate(&dp->net));
     PetscCall(PnNetworkSetFromOptions(dp->net));
     PetscCall(PnNetworkSetThickness(dp->net, dp->thickness));
