@@ -284,7 +284,16 @@ static PetscErrorCode couple(DpCoupler dp, PetscBool first)
   PetscCall(PetscMalloc1(2 * dp->ngrain, &xy));
   PetscCall(DpCouplerGatherGrains(dp, xy));
   if (dp->rank == 0) {
-    for (PetscInt i = 0; i < dp->ngrain; i++) dp->disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
+    for (PetscInt i = 0; i < dp->ngrain; i++) {
+      dp->disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
+      for (int s = 0; s < PN_NSIDES; s++) {
+        const double inside = (s % 2 ? -1 : 1) * ((s < 2 ? xy[2 * i] : xy[2 * i + 1]) - dp->walls.pos[s]);
+        PetscCheck(inside >= 0, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+                   "grain %" PetscInt_FMT " left the sample through the %s wall at DEM step %ld (%g m beyond it); the last frame in %s is intact. "
+                   "With stiff brine a coupling interval longer than the sample's undrained response (-coupler_interval) does this",
+                   i + 1, PnSideNames[s], dp->step, -inside, dp->h5path);
+      }
+    }
     PetscCall(PnNetworkSetBox(dp->net, dp->walls.pos));
     if (first) {
       PetscCall(PnNetworkSetDisks(dp->net, dp->ngrain, dp->disk));

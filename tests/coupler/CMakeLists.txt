@@ -28,3 +28,7 @@ set_tests_properties(dempore_uniaxial_steady PROPERTIES TIMEOUT 300)
 add_test(NAME dempore_terzaghi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore> "err_U<0.01 cv_fit/cv~0.05" --
          -options_file ${CMAKE_SOURCE_DIR}/cases/terzaghi/case.opts)
 set_tests_properties(dempore_terzaghi PROPERTIES TIMEOUT 1200 LABELS long)
+
+# A grain pushed out of the sample ends the run clearly, output readable.
+add_test(NAME dempore_lost_grain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lost_grain.sh $<TARGET_FILE:dempore>)
+set_tests_properties(dempore_lost_grain PROPERTIES TIMEOUT 300)
