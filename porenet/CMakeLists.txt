@@ -1,11 +1,12 @@
-# Disk packs (format, reader, generators): shared by porenet and pqs.
-add_library(pnpack pack.c options_check.c)
+# Disk packs (format, reader, generators), the option check and the HDF5
+# helpers: shared by porenet, pqs and the coupler.
+add_library(pnpack pack.c options_check.c h5util.c)
 target_include_directories(pnpack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pnpack PUBLIC PkgConfig::PETSC MPI::MPI_C PkgConfig::GSL m)
+target_link_libraries(pnpack PUBLIC PkgConfig::PETSC MPI::MPI_C PkgConfig::GSL PkgConfig::HDF5 m)
 
 # The pore network library and its command line.
 add_library(porenet network.c triangulate.c topology.c geometry.c solve.c output.c
-            conductance.c conductance_aperture.c conductance_bond_gated.c h5util.c)
+            conductance.c conductance_aperture.c conductance_bond_gated.c)
 target_include_directories(porenet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(porenet PUBLIC pnpack PkgConfig::PETSC MPI::MPI_C PkgConfig::HDF5 PRIVATE PkgConfig::QHULL)
 

@@ -3,7 +3,12 @@
 
 #include "h5util.h"
 
-PetscErrorCode PnH5WriteDataset(hid_t file, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data, const char *units)
+PetscErrorCode PnH5WriteDataset(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data, const char *units)
+{
+  return PnH5WriteDatasetText(loc, name, type, rank, dims, data, "units", units);
+}
+
+PetscErrorCode PnH5WriteDatasetText(hid_t file, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data, const char *key, const char *units)
 {
   hid_t space, set, atype, aspace, attr;
 
@@ -16,9 +21,9 @@ PetscErrorCode PnH5WriteDataset(hid_t file, const char *name, hid_t type, int ra
   atype = H5Tcopy(H5T_C_S1);
   PN_H5CHECK(H5Tset_size(atype, strlen(units) + 1), "size a string");
   aspace = H5Screate(H5S_SCALAR);
-  attr   = H5Acreate2(set, "units", atype, aspace, H5P_DEFAULT, H5P_DEFAULT);
-  PN_H5CHECK(attr, "create a units attribute");
-  PN_H5CHECK(H5Awrite(attr, atype, units), "write a units attribute");
+  attr   = H5Acreate2(set, key, atype, aspace, H5P_DEFAULT, H5P_DEFAULT);
+  PN_H5CHECK(attr, key);
+  PN_H5CHECK(H5Awrite(attr, atype, units), key);
   H5Aclose(attr);
   H5Sclose(aspace);
   H5Tclose(atype);
@@ -27,14 +32,20 @@ PetscErrorCode PnH5WriteDataset(hid_t file, const char *name, hid_t type, int ra
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode PnH5WriteScalarAttribute(hid_t file, const char *name, double value)
+PetscErrorCode PnH5WriteScalarAttribute(hid_t loc, const char *name, double value)
+{
+  return PnH5WriteAttribute(loc, name, H5T_NATIVE_DOUBLE, &value);
+}
+
+PetscErrorCode PnH5WriteAttribute(hid_t loc, const char *name, hid_t type, const void *value)
 {
   hid_t space = H5Screate(H5S_SCALAR), attr;
 
   PetscFunctionBeginUser;
-  attr = H5Acreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+  PN_H5CHECK(space, "create a dataspace");
+  attr = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
   PN_H5CHECK(attr, name);
-  PN_H5CHECK(H5Awrite(attr, H5T_NATIVE_DOUBLE, &value), name);
+  PN_H5CHECK(H5Awrite(attr, type, value), name);
   H5Aclose(attr);
   H5Sclose(space);
   PetscFunctionReturn(0);

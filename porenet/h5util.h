@@ -1,4 +1,5 @@
-/* Small HDF5 helpers: every dataset carries its units as an attribute. */
+/* Small HDF5 helpers (shared by porenet, pqs and the coupler): every
+ * dataset carries its units or meaning as a string attribute. */
 #ifndef PN_H5UTIL_H
 #define PN_H5UTIL_H
 #include <hdf5.h>
@@ -8,5 +9,8 @@
 
 /* Dataset `name` under loc with a "units" string attribute. */
 PetscErrorCode PnH5WriteDataset(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data, const char *units);
+/* The same with a string attribute of another name (e.g. "meaning"). */
+PetscErrorCode PnH5WriteDatasetText(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data, const char *key, const char *text);
+PetscErrorCode PnH5WriteAttribute(hid_t loc, const char *name, hid_t type, const void *value);
 PetscErrorCode PnH5WriteScalarAttribute(hid_t loc, const char *name, double value);
 #endif

@@ -3,52 +3,13 @@
  * step so that a killed run leaves a readable file (DESIGN 8). */
 #include "pqs.h"
 
-#include <hdf5.h>
 #include <string.h>
 
-#define PQS_H5CHECK(expr, what) PetscCheck((expr) >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "HDF5: cannot %s", what)
+#include "h5util.h"
 
 struct _p_PqsH5 {
   hid_t file;
 };
-
-static PetscErrorCode WriteAttr(hid_t loc, const char *name, hid_t type, const void *value)
-{
-  hid_t space = H5Screate(H5S_SCALAR), attr;
-
-  PetscFunctionBeginUser;
-  PQS_H5CHECK(space, "create a dataspace");
-  attr = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  PQS_H5CHECK(attr, name);
-  PQS_H5CHECK(H5Awrite(attr, type, value), name);
-  H5Aclose(attr);
-  H5Sclose(space);
-  PetscFunctionReturn(0);
-}
-
-static PetscErrorCode WriteSet(hid_t loc, const char *name, int rank, const hsize_t *dims, const double *data, const char *meaning)
-{
-  hid_t space, set, atype, aspace, attr;
-
-  PetscFunctionBeginUser;
-  space = H5Screate_simple(rank, dims, NULL);
-  PQS_H5CHECK(space, "create a dataspace");
-  set = H5Dcreate2(loc, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  PQS_H5CHECK(set, name);
-  PQS_H5CHECK(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
-  atype = H5Tcopy(H5T_C_S1);
-  PQS_H5CHECK(H5Tset_size(atype, strlen(meaning) + 1), "size a string");
-  aspace = H5Screate(H5S_SCALAR);
-  attr   = H5Acreate2(set, "meaning", atype, aspace, H5P_DEFAULT, H5P_DEFAULT);
-  PQS_H5CHECK(attr, "create a meaning attribute");
-  PQS_H5CHECK(H5Awrite(attr, atype, meaning), "write a meaning attribute");
-  H5Aclose(attr);
-  H5Sclose(aspace);
-  H5Tclose(atype);
-  H5Dclose(set);
-  H5Sclose(space);
-  PetscFunctionReturn(0);
-}
 
 PetscErrorCode PqsH5Create(const char *path, PqsSolver s, PqsH5 *out)
 {
@@ -65,11 +26,11 @@ PetscErrorCode PqsH5Create(const char *path, PqsSolver s, PqsH5 *out)
   h->file = file;
   n[0] = g->ny;
   n[1] = g->nx;
-  PetscCall(WriteAttr(h->file, "dx", H5T_NATIVE_DOUBLE, &g->dx));
-  PetscCall(WriteAttr(h->file, "x0", H5T_NATIVE_DOUBLE, &g->x0));
-  PetscCall(WriteAttr(h->file, "y0", H5T_NATIVE_DOUBLE, &g->y0));
-  PetscCall(WriteAttr(h->file, "ny", H5T_NATIVE_LLONG, &n[0]));
-  PetscCall(WriteAttr(h->file, "nx", H5T_NATIVE_LLONG, &n[1]));
+  PetscCall(PnH5WriteAttribute(h->file, "dx", H5T_NATIVE_DOUBLE, &g->dx));
+  PetscCall(PnH5WriteAttribute(h->file, "x0", H5T_NATIVE_DOUBLE, &g->x0));
+  PetscCall(PnH5WriteAttribute(h->file, "y0", H5T_NATIVE_DOUBLE, &g->y0));
+  PetscCall(PnH5WriteAttribute(h->file, "ny", H5T_NATIVE_LLONG, &n[0]));
+  PetscCall(PnH5WriteAttribute(h->file, "nx", H5T_NATIVE_LLONG, &n[1]));
   *out = h;
   PetscFunctionReturn(0);
 }
@@ -92,20 +53,20 @@ PetscErrorCode PqsH5WriteStep(PqsH5 h, PqsSolver s, PetscInt step, const PqsStep
   PetscCall(PqsSolverGetDisks(s, &n, &disk, NULL));
   PetscCall(PetscSNPrintf(name, sizeof(name), "step_%04" PetscInt_FMT, step));
   group = H5Gcreate2(h->file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  PQS_H5CHECK(group, "create a step group");
-  PetscCall(WriteAttr(group, "curvature", H5T_NATIVE_DOUBLE, &info->curvature));
-  PetscCall(WriteAttr(group, "sw", H5T_NATIVE_DOUBLE, &info->sw));
-  PetscCall(WriteAttr(group, "percolated", H5T_NATIVE_INT, &perc));
+  PN_H5CHECK(group, "create a step group");
+  PetscCall(PnH5WriteAttribute(group, "curvature", H5T_NATIVE_DOUBLE, &info->curvature));
+  PetscCall(PnH5WriteAttribute(group, "sw", H5T_NATIVE_DOUBLE, &info->sw));
+  PetscCall(PnH5WriteAttribute(group, "percolated", H5T_NATIVE_INT, &perc));
   PetscCall(PetscMalloc1(PetscMax(g->nx * g->ny, 3 * n), &buf));
   dims[0] = (hsize_t)g->ny;
   dims[1] = (hsize_t)g->nx;
   /* interior cells only, row j = y index, in the pack's length unit */
   for (PetscInt j = 0; j < g->ny; j++)
     for (PetscInt i = 0; i < g->nx; i++) buf[j * g->nx + i] = phi[PqsIdx(g, i, j)];
-  PetscCall(WriteSet(group, "phi", 2, dims, buf, "level set at cell centres [y][x]: < 0 non-wetting phase, > 0 wetting phase or grain"));
+  PetscCall(PnH5WriteDatasetText(group, "phi", H5T_NATIVE_DOUBLE, 2, dims, buf, "meaning", "level set at cell centres [y][x]: < 0 non-wetting phase, > 0 wetting phase or grain"));
   for (PetscInt j = 0; j < g->ny; j++)
     for (PetscInt i = 0; i < g->nx; i++) buf[j * g->nx + i] = psi[PqsIdx(g, i, j)];
-  PetscCall(WriteSet(group, "psi", 2, dims, buf, "grain mask at cell centres [y][x]: > 0 in grains and walls, minus the distance to them outside"));
+  PetscCall(PnH5WriteDatasetText(group, "psi", H5T_NATIVE_DOUBLE, 2, dims, buf, "meaning", "grain mask at cell centres [y][x]: > 0 in grains and walls, minus the distance to them outside"));
   for (PetscInt i = 0; i < n; i++) {
     buf[3 * i]     = disk[i].x;
     buf[3 * i + 1] = disk[i].y;
@@ -113,10 +74,10 @@ PetscErrorCode PqsH5WriteStep(PqsH5 h, PqsSolver s, PetscInt step, const PqsStep
   }
   dims[0] = (hsize_t)n;
   dims[1] = 3;
-  PetscCall(WriteSet(group, "disks", 2, dims, buf, "current disks: x y r"));
+  PetscCall(PnH5WriteDatasetText(group, "disks", H5T_NATIVE_DOUBLE, 2, dims, buf, "meaning", "current disks: x y r"));
   PetscCall(PetscFree(buf));
   H5Gclose(group);
-  PQS_H5CHECK(H5Fflush(h->file, H5F_SCOPE_GLOBAL), "flush the file");
+  PN_H5CHECK(H5Fflush(h->file, H5F_SCOPE_GLOBAL), "flush the file");
   PetscFunctionReturn(0);
 }
 
