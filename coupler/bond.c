@@ -1,30 +1,20 @@
 /* The bond-law table and bond creation at contacts. */
 #include <math.h>
-#include <string.h>
 
 #include "bond.h"
+#include "registry.h"
 
 static const DpBondLaw *const laws[] = {&DpBondLawLinearBrittle};
 
 PetscErrorCode DpBondLawFind(const char *name, const DpBondLaw **law)
 {
-  PetscFunctionBeginUser;
-  for (size_t i = 0; i < sizeof(laws) / sizeof(laws[0]); i++)
-    if (!strcmp(laws[i]->name, name)) {
-      *law = laws[i];
-      PetscFunctionReturn(0);
-    }
-  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown bond law '%s' (known: %s)", name, DpBondLawNames());
+  return DpRegistryFind((const void *const *)laws, sizeof(laws) / sizeof(laws[0]), "bond law", name, (const void **)law);
 }
 
 const char *DpBondLawNames(void)
 {
   static char names[256];
-  names[0] = 0;
-  for (size_t i = 0; i < sizeof(laws) / sizeof(laws[0]); i++) {
-    if (i) strncat(names, ", ", sizeof(names) - strlen(names) - 1);
-    strncat(names, laws[i]->name, sizeof(names) - strlen(names) - 1);
-  }
+  DpRegistryNames((const void *const *)laws, sizeof(laws) / sizeof(laws[0]), names, sizeof(names));
   return names;
 }
 

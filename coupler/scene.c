@@ -1,7 +1,6 @@
 /* The scene table: a new scene is one file and one line here. */
-#include <string.h>
-
 #include "coupler_impl.h"
+#include "registry.h"
 
 extern const DpScene DpSceneUniaxialFlow; /* scene_uniaxial_flow.c */
 extern const DpScene DpSceneTerzaghi;     /* scene_terzaghi.c */
@@ -11,22 +10,12 @@ static const DpScene *const scenes[] = {&DpSceneUniaxialFlow, &DpSceneTerzaghi, 
 
 PetscErrorCode DpSceneFind(const char *name, const DpScene **scene)
 {
-  PetscFunctionBeginUser;
-  for (size_t i = 0; i < sizeof(scenes) / sizeof(scenes[0]); i++)
-    if (!strcmp(scenes[i]->name, name)) {
-      *scene = scenes[i];
-      PetscFunctionReturn(0);
-    }
-  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown scene '%s' (-dempore_scene; known: %s)", name, DpSceneNames());
+  return DpRegistryFind((const void *const *)scenes, sizeof(scenes) / sizeof(scenes[0]), "scene", name, (const void **)scene);
 }
 
 const char *DpSceneNames(void)
 {
   static char names[512];
-  names[0] = 0;
-  for (size_t i = 0; i < sizeof(scenes) / sizeof(scenes[0]); i++) {
-    if (i) strncat(names, ", ", sizeof(names) - strlen(names) - 1);
-    strncat(names, scenes[i]->name, sizeof(names) - strlen(names) - 1);
-  }
+  DpRegistryNames((const void *const *)scenes, sizeof(scenes) / sizeof(scenes[0]), names, sizeof(names));
   return names;
 }
