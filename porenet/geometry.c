@@ -21,18 +21,23 @@ static void direction_from(const PnNetwork net, PetscInt t, PetscInt g, double *
   *uy            = s * net->throat_dir[2 * t + 1];
 }
 
+void PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeometry *g)
+{
+  const PnThroat *th = &net->throat[t];
+  const double    ra = net->grain[th->a].r, rb = net->grain[th->b].r;
+  g->gap        = net->throat_gap[t];
+  g->length     = net->throat_length[t];
+  g->r_harmonic = 2 * ra * rb / (ra + rb);
+  g->bonded     = th->bond >= 0 ? PETSC_TRUE : PETSC_FALSE;
+  g->intact     = th->bond >= 0 ? net->bond[th->bond].intact : PETSC_FALSE;
+}
+
 PetscErrorCode PnNetworkRefreshConductances(PnNetwork net)
 {
   PetscFunctionBeginUser;
   for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnThroat  *th = &net->throat[t];
-    const double     ra = net->grain[th->a].r, rb = net->grain[th->b].r;
     PnThroatGeometry g;
-    g.gap               = net->throat_gap[t];
-    g.length            = net->throat_length[t];
-    g.r_harmonic        = 2 * ra * rb / (ra + rb);
-    g.bonded            = th->bond >= 0 ? PETSC_TRUE : PETSC_FALSE;
-    g.intact            = th->bond >= 0 ? net->bond[th->bond].intact : PETSC_FALSE;
+    PnNetworkThroatGeometry(net, t, &g);
     net->throat_cond[t] = net->model->conductance(&net->cpar, &g);
   }
   PetscFunctionReturn(0);

@@ -41,6 +41,8 @@ PetscErrorCode PnNetworkCreate(PnNetwork *net)
   n->update_tol           = 1e-2;
   n->hull_max_gap         = 1.0;
   n->outer_regions        = PETSC_FALSE;
+  n->cap                  = (PnCapillaryParams){.surface_tension = 0.072, .contact_angle = 0};
+  PetscCall(PnEntryLawFind("young-laplace", &n->entry_law));
   n->pc_reuse_max         = 10;
   n->true_residual_check  = PETSC_TRUE;
   PetscCall(PnConductanceModelFind("aperture", &n->model));
@@ -89,6 +91,7 @@ PetscErrorCode PnNetworkDestroy(PnNetwork *net)
   PetscCall(free_geometry(*net));
   PetscCall(PnNetworkFreeTopology(*net));
   PetscCall(PetscFree((*net)->pressure));
+  PetscCall(PetscFree((*net)->phase));
   PetscCall(PetscFree((*net)->pore_origin));
   PetscCall(PetscFree((*net)->volume_prev));
   PetscCall(PetscFree((*net)->grain));
@@ -316,6 +319,16 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
   }
   PetscCall(PetscOptionsReal("-porenet_update_tol", "Tolerated violation of the local power test (/ r_mean^2) before a rebuild", NULL, net->update_tol,
                              &net->update_tol, NULL));
+  {
+    char      law[64] = "young-laplace";
+    PetscBool set;
+    double    theta = net->cap.contact_angle * 180 / PETSC_PI;
+    PetscCall(PetscOptionsReal("-porenet_surface_tension", "Two fluids: gas/brine surface tension gamma (N/m)", NULL, net->cap.surface_tension, &net->cap.surface_tension, NULL));
+    PetscCall(PetscOptionsReal("-porenet_contact_angle", "Two fluids: contact angle through the brine (degrees)", NULL, theta, &theta, NULL));
+    PetscCall(PetscOptionsString("-porenet_entry_law", "Two fluids: capillary entry-pressure law (young-laplace)", NULL, law, law, sizeof(law), &set));
+    if (set) PetscCall(PnEntryLawFind(law, &net->entry_law));
+    PetscCall(PnNetworkSetCapillary(net, net->cap.surface_tension, theta * PETSC_PI / 180));
+  }
   PetscCall(PetscOptionsReal("-porenet_skeleton_compressibility",
                              "Transient: pore volumes are predicted to grow by V beta dp with the step's pressure change (beta ~ alpha^2 / K_drained, 1/Pa); stabilises long coupling intervals",
                              NULL, net->skeleton_compressibility, &net->skeleton_compressibility, NULL));
@@ -493,6 +506,7 @@ PetscErrorCode PnNetworkSetUp(PnNetwork net)
   net->cpar.viscosity = net->mu;
   PetscCall(build_topology(net));
   PetscCall(PetscCalloc1(net->npore + 1, &net->pressure));
+  PetscCall(PetscCalloc1(net->npore + 1, &net->phase)); /* all brine */
   PetscCall(PetscMalloc1(net->npore + 1, &net->volume_prev));
   PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
   net->have_volume_prev = PETSC_TRUE;
@@ -548,12 +562,14 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
                                   const double *old_v, PnUpdateInfo *info)
 {
   PoreKey  *old_keys;
-  double   *grain_p, *grain_w, *p, *v;
+  double   *grain_p, *grain_w, *grain_gas, *p, *v;
+  PnPhase  *phase, *old_phase = net->phase;
   PetscBool *used;
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc1(old_npore + 1, &old_keys));
-  PetscCall(PetscCalloc2(net->ngrain, &grain_p, net->ngrain, &grain_w));
+  PetscCall(PetscCalloc3(net->ngrain, &grain_p, net->ngrain, &grain_w, net->ngrain, &grain_gas));
+  PetscCall(PetscMalloc1(net->npore + 1, &phase));
   PetscCall(PetscCalloc1(old_npore + 1, &used));
   PetscCall(PetscMalloc1(net->npore + 1, &p));
   PetscCall(PetscMalloc1(net->npore + 1, &v));
@@ -562,6 +578,7 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
     for (PetscInt k = old_ptr[q]; k < old_ptr[q + 1]; k++) {
       grain_p[old_grain[k]] += old_p[q];
       grain_w[old_grain[k]] += 1;
+      grain_gas[old_grain[k]] += old_phase[q] == PN_GAS ? 1 : 0;
     }
   }
   qsort(old_keys, (size_t)old_npore, sizeof(*old_keys), compare_pore_keys);
@@ -576,19 +593,23 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
     if (hit && same_cell(&net->cell_grain[net->cell_ptr[i]], &old_grain[old_ptr[hit->pore]], m)) {
       p[i]            = old_p[hit->pore];
       v[i]            = old_v[hit->pore];
+      phase[i]        = old_phase[hit->pore];
       used[hit->pore] = PETSC_TRUE;
       net->pore_origin[i] = hit->pore;
       info->pores_kept++;
     } else {
-      double sum = 0, w = 0;
+      double sum = 0, w = 0, gas = 0;
       for (PetscInt c = net->cell_ptr[i]; c < net->cell_ptr[i + 1]; c++) {
         PetscInt g = net->cell_grain[c];
         if (grain_w[g] > 0) {
           sum += grain_p[g] / grain_w[g];
+          gas += grain_gas[g] / grain_w[g];
           w += 1;
         }
       }
-      p[i] = w > 0 ? sum / w : 0;
+      /* a new pore is gas where most of the old pores around its grains were */
+      phase[i] = w > 0 && gas > 0.5 * w ? PN_GAS : PN_BRINE;
+      p[i]     = phase[i] == PN_GAS ? net->gas_pressure : w > 0 ? sum / w : 0;
       v[i] = net->pore_volume[i]; /* set below from the gone pores */
       net->pore_origin[i] = -1;
       info->pores_new++;
@@ -614,10 +635,12 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
   }
   PetscCall(PetscFree(net->pressure));
   PetscCall(PetscFree(net->volume_prev));
+  PetscCall(PetscFree(net->phase));
   net->pressure    = p;
   net->volume_prev = v;
+  net->phase       = phase;
   PetscCall(PetscFree(old_keys));
-  PetscCall(PetscFree2(grain_p, grain_w));
+  PetscCall(PetscFree3(grain_p, grain_w, grain_gas));
   PetscCall(PetscFree(used));
   PetscFunctionReturn(0);
 }

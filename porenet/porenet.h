@@ -23,6 +23,7 @@ typedef struct _p_PnNetwork *PnNetwork;
 
 typedef enum { PN_SIDE_XMIN, PN_SIDE_XMAX, PN_SIDE_YMIN, PN_SIDE_YMAX, PN_NSIDES } PnSide;
 typedef enum { PN_BC_NOFLOW, PN_BC_PRESSURE } PnBCType;
+typedef enum { PN_BRINE = 0, PN_GAS = 1 } PnPhase;
 extern const char *const PnSideNames[];
 
 typedef struct {
@@ -104,6 +105,28 @@ PetscErrorCode PnNetworkGetSolveInfo(PnNetwork net, PetscInt *iterations, double
 /* Permeability (m^2) across x or y of the box: unit pressure drop between
  * the two opposite sides, no flow through the other two. */
 PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky);
+
+/* Two fluids (DESIGN 5). Every pore is brine or gas; gas pores hold the gas
+ * pressure, take no brine, and the gas/brine interface (the membrane) lets
+ * no brine through, so the brine is solved in its own pores only; both
+ * pressures load the grain arcs of their own pores (ComputeForces). */
+PetscErrorCode PnNetworkSetPhase(PnNetwork net, PetscInt pore, PnPhase phase);
+PetscErrorCode PnNetworkGetPhases(PnNetwork net, const PnPhase **phase);
+PetscErrorCode PnNetworkSetGasPressure(PnNetwork net, double p_gas);
+/* Capillary parameters of the entry-pressure law (-porenet_surface_tension,
+ * -porenet_contact_angle in degrees, -porenet_entry_law). */
+PetscErrorCode PnNetworkSetCapillary(PnNetwork net, double surface_tension, double contact_angle);
+/* Entry pressure of throat t (Pa): PETSC_MAX_REAL where gas cannot enter
+ * (an intact bond, or a gap below w_min). */
+PetscErrorCode PnNetworkGetEntryPressure(PnNetwork net, PetscInt t, double *p_entry);
+/* One burst of invasion: invasion percolation at the present gas and brine
+ * pressures, always through the easiest membrane throat with p_gas -
+ * p_brine >= p_entry, the front growing with each invaded pore, until no
+ * throat of the front qualifies. Each invaded pore hands its brine to its
+ * brine neighbours (a source in their next transient step, so brine mass is
+ * conserved) or out through a held side; a brine pore with nowhere for its
+ * brine to go is trapped and stays. Returns how many pores were invaded. */
+PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt *ninvaded);
 
 /* HDF5 file with grains, pores, throats and pressures, plus an XDMF
  * sidecar (path with .xmf) for ParaView. */

@@ -4,6 +4,7 @@
 
 #include "porenet.h"
 #include "conductance.h"
+#include "entry.h"
 
 /* A throat between pores p and q, across the edge of grains a and b
  * (a -> b runs counter-clockwise around p). A hull throat has q < 0 and
@@ -30,6 +31,8 @@ struct _p_PnNetwork {
   double    update_tol;   /* tolerated local power-test violation, / r^2 */
   PetscBool outer_regions; /* the hull pores hold the fluid out to the box */
   double    skeleton_compressibility; /* beta (1/Pa) of the transient's skeleton predictor; 0: none */
+  PnCapillaryParams  cap;
+  const PnEntryLaw  *entry_law;
   double    hull_max_gap; /* widest hull throat kept, in mean diameters */
   PetscBool setup;
 
@@ -56,6 +59,8 @@ struct _p_PnNetwork {
   double  r_mean;
 
   /* state */
+  PnPhase  *phase;        /* per pore; gas pores hold gas_pressure and take no brine */
+  double    gas_pressure;
   double   *pressure, *volume_prev; /* volume_prev: swept volumes at the last solve */
   PetscInt *pore_origin; /* previous index of each pore after a rebuild, -1 new; NULL: identity */
   PetscBool have_volume_prev;
@@ -73,6 +78,14 @@ struct _p_PnNetwork {
   PetscInt *cluster, *sealed; /* scratch, npore */
 };
 
+/* The conductance the brine sees: none across the gas/brine membrane. */
+static inline double PnFlowConductance(const PnNetwork net, PetscInt t)
+{
+  const PnThroat *th = &net->throat[t];
+  if (net->phase[th->p] == PN_GAS || (th->q >= 0 && net->phase[th->q] == PN_GAS)) return 0;
+  return net->throat_cond[t];
+}
+
 /* PETSc log events, one per stage (registered in network.c). */
 extern PetscLogEvent PN_EVENT_TRIANGULATE, PN_EVENT_UPDATE, PN_EVENT_GEOMETRY, PN_EVENT_ASSEMBLE, PN_EVENT_SOLVE, PN_EVENT_FORCES;
 
@@ -87,6 +100,7 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
 /* geometry.c */
 PetscErrorCode PnNetworkComputeGeometry(PnNetwork net);
 PetscErrorCode PnNetworkRefreshConductances(PnNetwork net);
+void           PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeometry *g);
 /* solve.c */
 PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc);
 PetscErrorCode PnNetworkFreeSolver(PnNetwork net);

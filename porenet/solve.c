@@ -160,17 +160,17 @@ static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
   }
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
-    if (th->q >= 0 && net->throat_cond[t] > 0) {
+    if (th->q >= 0 && PnFlowConductance(net, t) > 0) {
       PetscInt a = find_root(parent, th->p), b = find_root(parent, th->q);
       if (a != b) parent[a] = b;
     }
   }
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
-    if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE && net->throat_cond[t] > 0) sealed[find_root(parent, th->p)] = 0;
+    if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE && PnFlowConductance(net, t) > 0) sealed[find_root(parent, th->p)] = 0;
   }
   for (PetscInt i = 0; i < net->npore; i++) {
-    sealed[i] = sealed[find_root(parent, i)];
+    sealed[i] = net->phase[i] == PN_GAS ? 0 : sealed[find_root(parent, i)]; /* gas pores are held at the gas pressure */
     count += sealed[i];
   }
   return count;
@@ -191,7 +191,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
   PetscCall(PetscArrayzero(b, net->npore));
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
-    const double    g  = net->throat_cond[t];
+    const double    g  = PnFlowConductance(net, t);
     if (g == 0) continue;
     if (th->q >= 0) {
       a[net->diag_pos[th->p]] += g;
@@ -204,11 +204,12 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
     }
   }
   if (dt > 0 && net->have_volume_prev)
-    for (PetscInt i = 0; i < net->npore; i++) b[i] -= (net->pore_swept[i] - net->volume_prev[i]) / dt;
+    for (PetscInt i = 0; i < net->npore; i++)
+      if (net->phase[i] == PN_BRINE) b[i] -= (net->pore_swept[i] - net->volume_prev[i]) / dt;
   *nsealed = 0;
   if (compressible)
     for (PetscInt i = 0; i < net->npore; i++) {
-      const double c = net->pore_volume[i] * (1 / net->Kf + net->skeleton_compressibility) / dt;
+      const double c = net->phase[i] == PN_BRINE ? net->pore_volume[i] * (1 / net->Kf + net->skeleton_compressibility) / dt : 0;
       a[net->diag_pos[i]] += c;
       b[i] += c * net->pressure[i];
     }
@@ -264,6 +265,12 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
         b[i]                = net->pressure[i];
       }
   }
+  /* Gas pores: no brine throat reaches them; they hold the gas pressure. */
+  for (PetscInt i = 0; i < net->npore; i++)
+    if (net->phase[i] == PN_GAS) {
+      a[net->diag_pos[i]] = 1;
+      b[i]                = net->gas_pressure;
+    }
   PetscCall(MatSeqAIJRestoreArray(net->A, &a));
   PetscCall(VecRestoreArray(net->rhs, &b));
   PetscFunctionReturn(0);
@@ -377,7 +384,7 @@ PetscErrorCode PnNetworkGetBoundaryInflow(PnNetwork net, PnSide side, double *in
   PetscFunctionBeginUser;
   if (net->bc_type[side] == PN_BC_PRESSURE)
     for (PetscInt t = 0; t < net->nthroat; t++)
-      if (net->throat[t].q == -1 - (PetscInt)side) q += net->throat_cond[t] * (net->bc_pressure[side] - net->pressure[net->throat[t].p]);
+      if (net->throat[t].q == -1 - (PetscInt)side) q += PnFlowConductance(net, t) * (net->bc_pressure[side] - net->pressure[net->throat[t].p]);
   *inflow = q;
   PetscFunctionReturn(0);
 }

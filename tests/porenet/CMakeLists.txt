@@ -1,5 +1,5 @@
 # porenet: cmocka unit tests and verification cases.
-foreach(name network flow transient update)
+foreach(name network flow transient update twophase)
   add_executable(test_porenet_${name} test_${name}.c)
   target_link_libraries(test_porenet_${name} PRIVATE porenet PkgConfig::CMOCKA m)
   add_test(NAME porenet_${name} COMMAND test_porenet_${name})

@@ -1,0 +1,228 @@
+/* Two fluids in porenet: a single throat opens at its Young-Laplace entry
+ * pressure, an intact bond never lets gas through, and on rigid random
+ * networks the invasion follows invasion percolation, checked against a
+ * separate sequential implementation written here. */
+#include <math.h>
+
+#include "testutil.h"
+#include "porenet_impl.h"
+
+static const double gamma_gb = 0.072;
+
+static PnNetwork two_pores(double r, double gap, PetscBool bonded, PetscInt *gas_pore, PetscInt *throat)
+{
+  const double x = r + 0.5 * gap;
+  PnDisk       disk[4] = {{-x, 0, r}, {x, 0, r}, {0, 3 * r, r}, {0, -3 * r, r}};
+  PnBond       bond    = {0, 1, PETSC_TRUE};
+  PnNetwork    net;
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, 4, disk));
+  if (bonded) OK(PnNetworkSetBonds(net, 1, &bond));
+  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
+  OK(PnNetworkSetUp(net));
+  assert_int_equal(net->npore, 2);
+  for (PetscInt p = 0; p < 2; p++)
+    for (PetscInt k = net->cell_ptr[p]; k < net->cell_ptr[p + 1]; k++)
+      if (net->cell_grain[k] == 2) *gas_pore = p;
+  for (PetscInt t = 0; t < net->nthroat; t++)
+    if (net->throat[t].q >= 0) *throat = t;
+  OK(PnNetworkSetPhase(net, *gas_pore, PN_GAS));
+  return net;
+}
+
+/* Raise p_gas in steps of 1e-4 from 0.9 p_e; return p_gas when the brine
+ * pore was invaded (or 0 if not by p_max). */
+static double opening_pressure(PnNetwork net, double p_e, double p_max)
+{
+  for (double pg = 0.9 * p_e; pg <= p_max; pg *= 1.0001) {
+    PetscInt n;
+    OK(PnNetworkSetGasPressure(net, pg));
+    OK(PnNetworkInvade(net, &n));
+    if (n) return pg;
+  }
+  return 0;
+}
+
+static void single_throat_opens_at_entry_pressure(void **state)
+{
+  const double r = 1e-4, gap = 2e-5, p_e = 2 * gamma_gb / gap;
+  PetscInt     gas, t;
+  double       pe, pg;
+  PnNetwork    net = two_pores(r, gap, PETSC_FALSE, &gas, &t);
+  (void)state;
+  OK(PnNetworkGetEntryPressure(net, t, &pe));
+  assert_true(fabs(pe / p_e - 1) < 1e-12);
+  pg = opening_pressure(net, p_e, 2 * p_e);
+  print_message("throat of gap %g m: opened at p_gas %.6g Pa, 2 gamma / w = %.6g Pa (%.2e)\n", gap, pg, p_e, pg / p_e - 1);
+  assert_true(pg >= p_e && pg / p_e - 1 < 1e-4 + 1e-12);
+  OK(PnNetworkDestroy(&net));
+}
+
+static void intact_bond_never_lets_gas_through(void **state)
+{
+  const double r = 1e-4, gap = 2e-5, p_e = 2 * gamma_gb / gap;
+  PetscInt     gas, t;
+  PetscBool    broken = PETSC_FALSE;
+  PnNetwork    net    = two_pores(r, gap, PETSC_TRUE, &gas, &t);
+  (void)state;
+  assert_true(opening_pressure(net, p_e, 1e3 * p_e) == 0);
+  OK(PnNetworkSetBondStates(net, &broken));
+  assert_true(opening_pressure(net, p_e, 2 * p_e) >= p_e);
+  OK(PnNetworkDestroy(&net));
+}
+
+/* The reference: one pore at a time, always through the throat of least
+ * entry pressure on the gas front whose brine pore has somewhere for its
+ * brine to go; the invasion pressure is the running maximum. */
+static PetscInt reference_ip(PnNetwork net, PetscInt injector, const double *pe, double *p_at)
+{
+  PnPhase *phase;
+  PetscInt count = 0;
+  double   P     = 0;
+  OK(PetscMalloc1(net->npore, &phase));
+  for (PetscInt i = 0; i < net->npore; i++) phase[i] = PN_BRINE, p_at[i] = -1;
+  phase[injector] = PN_GAS;
+  for (;;) {
+    PetscInt best = -1;
+    double   min  = PETSC_MAX_REAL;
+    for (PetscInt t = 0; t < net->nthroat; t++) {
+      const PnThroat *th = &net->throat[t];
+      PetscInt        b, outlets = 0;
+      if (th->q < 0 || phase[th->p] == phase[th->q] || pe[t] >= min) continue;
+      b = phase[th->p] == PN_BRINE ? th->p : th->q;
+      for (PetscInt u = 0; u < net->nthroat && !outlets; u++) {
+        const PnThroat *o = &net->throat[u];
+        if (net->throat_cond[u] <= 0 || (o->p != b && o->q != b)) continue;
+        if (o->q < 0) outlets = net->bc_type[-1 - o->q] == PN_BC_PRESSURE;
+        else outlets = phase[o->p == b ? o->q : o->p] == PN_BRINE;
+      }
+      if (outlets) {
+        min  = pe[t];
+        best = b;
+      }
+    }
+    if (best < 0 || min == PETSC_MAX_REAL) break;
+    P            = PetscMax(P, min);
+    phase[best]  = PN_GAS;
+    p_at[best]   = P;
+    count++;
+  }
+  OK(PetscFree(phase));
+  return count;
+}
+
+static void invasion_percolation_order(void **state)
+{
+  (void)state;
+  for (unsigned long seed = 1; seed <= 3; seed++) {
+    PnPack    pack;
+    PnNetwork net;
+    double   *pe, *p_ref, *p_at, *levels, worst = 0;
+    PetscInt  injector = 0, nref, nnet = 0;
+    double    best = PETSC_MAX_REAL;
+    OK(PnPackRandom(300, 0.5e-4, 1e-4, 0.72, seed, 0.02, &pack));
+    OK(PnNetworkCreate(&net));
+    OK(PnNetworkSetDisks(net, pack.n, pack.disk));
+    OK(PnNetworkSetBox(net, pack.box));
+    for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
+    OK(PnNetworkSetUp(net));
+    for (PetscInt i = 0; i < net->npore; i++) {
+      const double dx = net->pore_node[2 * i] - 0.5 * (pack.box[0] + pack.box[1]), dy = net->pore_node[2 * i + 1] - 0.5 * (pack.box[2] + pack.box[3]);
+      if (dx * dx + dy * dy < best) best = dx * dx + dy * dy, injector = i;
+    }
+    OK(PetscMalloc4(net->nthroat, &pe, net->npore, &p_ref, net->npore, &p_at, net->nthroat, &levels));
+    for (PetscInt t = 0; t < net->nthroat; t++) OK(PnNetworkGetEntryPressure(net, t, &pe[t]));
+    nref = reference_ip(net, injector, pe, p_ref);
+    /* porenet: the gas pressure raised through the throats' entry
+     * pressures in turn, bursts until nothing more goes at each level
+     * (rigid grains, brine at 0) */
+    for (PetscInt i = 0; i < net->npore; i++) p_at[i] = -1;
+    OK(PnNetworkSetPhase(net, injector, PN_GAS));
+    OK(PetscArraycpy(levels, pe, net->nthroat));
+    OK(PetscSortReal(net->nthroat, levels));
+    for (PetscInt l = 0; l < net->nthroat && levels[l] < PETSC_MAX_REAL; l++) {
+      const double pg = levels[l];
+      PetscInt     n;
+      if (l && levels[l] == levels[l - 1]) continue;
+      OK(PnNetworkSetGasPressure(net, pg));
+      do {
+        OK(PnNetworkInvade(net, &n));
+        for (PetscInt i = 0; i < net->npore; i++)
+          if (net->phase[i] == PN_GAS && p_at[i] < 0 && i != injector) p_at[i] = pg, nnet++;
+      } while (n);
+    }
+    for (PetscInt i = 0; i < net->npore; i++) {
+      if (i == injector) continue;
+      assert_true((p_ref[i] < 0) == (p_at[i] < 0)); /* the same pores invaded, the same trapped */
+      if (p_ref[i] > 0) {
+        worst = PetscMax(worst, fabs(p_at[i] / p_ref[i] - 1));
+      }
+    }
+    print_message("seed %lu: %" PetscInt_FMT " pores, %" PetscInt_FMT " invaded by both, %" PetscInt_FMT " trapped; invasion pressures equal to %.1e\n", seed, net->npore, nref,
+                  net->npore - 1 - nref, worst);
+    assert_int_equal(nref, nnet);
+    assert_true(worst < 1e-12);
+    OK(PetscFree4(pe, p_ref, p_at, levels));
+    OK(PnNetworkDestroy(&net));
+    OK(PnPackFree(&pack));
+  }
+}
+
+/* Brine mass across an invasion: the brine of the invaded pores enters the
+ * next transient step and leaves through the held sides, less what the
+ * brine's compression keeps: outflow dt + sum V / K_f dp = the volume
+ * handed on, to the solver's tolerance. */
+static void invasion_conserves_brine(void **state)
+{
+  PnPack    pack;
+  PnNetwork net;
+  double    handed = 0, out = 0, stored = 0, *p_old, *v_old;
+  PetscInt  n, injector = 0;
+  const double dt = 1e-3, K = 2.2e9;
+  PnPhase  *before;
+  (void)state;
+  OK(PnPackRandom(500, 0.5e-4, 1e-4, 0.72, 4, 0.02, &pack));
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
+  OK(PnNetworkSetBox(net, pack.box));
+  OK(PnNetworkSetFluid(net, 1e-3, K));
+  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
+  OK(PnNetworkSetUp(net));
+  injector = net->npore / 2;
+  OK(PetscMalloc3(net->npore, &p_old, net->npore, &v_old, net->npore, &before));
+  OK(PnNetworkSetPhase(net, injector, PN_GAS));
+  OK(PnNetworkSetGasPressure(net, 3e4));
+  OK(PetscArraycpy(before, net->phase, net->npore));
+  OK(PetscArraycpy(v_old, net->volume_prev, net->npore));
+  OK(PnNetworkInvade(net, &n));
+  assert_true(n > 10);
+  for (PetscInt i = 0; i < net->npore; i++)
+    if (before[i] == PN_BRINE && net->phase[i] == PN_BRINE) handed += net->volume_prev[i] - v_old[i];
+  OK(PetscArraycpy(p_old, net->pressure, net->npore));
+  OK(PnNetworkSolveTransient(net, dt));
+  for (int s = 0; s < PN_NSIDES; s++) {
+    double q;
+    OK(PnNetworkGetBoundaryInflow(net, (PnSide)s, &q));
+    out -= q * dt;
+  }
+  for (PetscInt i = 0; i < net->npore; i++)
+    if (net->phase[i] == PN_BRINE) stored += net->pore_volume[i] / K * (net->pressure[i] - p_old[i]);
+  print_message("invaded %" PetscInt_FMT " pores: brine handed on %.6g m^3, out through the sides %.6g, stored by compression %.3g (imbalance %.2e)\n", n, handed, out, stored,
+                fabs(out + stored - handed) / handed);
+  assert_true(handed > 0);
+  assert_true(fabs(out + stored - handed) < 1e-6 * handed);
+  OK(PetscFree3(p_old, v_old, before));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
+int main(int argc, char **argv)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(single_throat_opens_at_entry_pressure),
+    cmocka_unit_test(intact_bond_never_lets_gas_through),
+    cmocka_unit_test(invasion_percolation_order),
+    cmocka_unit_test(invasion_conserves_brine),
+  };
+  return RUN(tests);
+}
