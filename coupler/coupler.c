@@ -303,6 +303,7 @@ static PetscErrorCode couple(DpCoupler dp, PetscBool first)
       PetscInt its;
       PetscCall(PnNetworkUpdate(dp->net, dp->disk, NULL));
       PetscCall(network_bonds(dp, PETSC_FALSE));
+      if (dp->scene->before_solve) PetscCall(dp->scene->before_solve(dp, dp->scene_ctx));
       PetscCall(PnNetworkSolveTransient(dp->net, dp->interval * dp->dt));
       PetscCall(PnNetworkGetSolveInfo(dp->net, &its, NULL));
       dp->timers.ksp_its += its;
@@ -579,7 +580,7 @@ PetscErrorCode DpCouplerRun(DpCoupler dp)
   PetscCall(dp->scene->start(dp, dp->scene_ctx));
   PetscCall(DpOutputFrame(dp));
   t0 = dp->timers;
-  while (done < dp->scene_steps) {
+  while (done < dp->scene_steps && !dp->stop) {
     const PetscInt n = PetscMin(dp->report_steps, dp->scene_steps - done);
     PetscInt       couplings = dp->timers.couplings - t0.couplings;
     PetscCall(DpCouplerRunSteps(dp, n));
@@ -591,6 +592,7 @@ PetscErrorCode DpCouplerRun(DpCoupler dp)
                           100 * (dp->timers.coupler - t0.coupler) / PetscMax(1e-30, dp->timers.total - t0.total)));
     if (dp->scene->report) PetscCall(dp->scene->report(dp, dp->scene_ctx));
     PetscCall(DpOutputFrame(dp));
+    PetscCallMPI(MPI_Bcast(&dp->stop, 1, MPIU_BOOL, 0, dp->comm));
   }
   if (dp->scene->finish) PetscCall(dp->scene->finish(dp, dp->scene_ctx));
   PetscCall(PetscPrintf(dp->comm, "dempore: wrote %s/dempore.h5 (%" PetscInt_FMT " frames; open dempore.xmf in ParaView)\n", dp->outdir, dp->nframe));

@@ -19,6 +19,7 @@ typedef struct {
   PetscErrorCode (*start)(DpCoupler dp, void *ctx);    /* walls, flow, loads */
   PetscErrorCode (*report)(DpCoupler dp, void *ctx);   /* every report interval */
   PetscErrorCode (*finish)(DpCoupler dp, void *ctx);   /* measured results */
+  PetscErrorCode (*before_solve)(DpCoupler dp, void *ctx); /* rank 0, every coupling: after the network update, before the brine solve */
 } DpScene;
 
 PetscErrorCode DpSceneFind(const char *name, const DpScene **scene);
@@ -66,6 +67,7 @@ struct _p_DpCoupler {
   long      step, last_step; /* DEM step now, last step the callback advanced */
   long      scene_step0;     /* first step of the scene */
   PetscInt  report_steps, scene_steps;
+  PetscBool stop;     /* the scene is over (set by the scene on rank 0, seen by all at the next report) */
   DpTimers  timers;
   char      scene_name[64];
   const DpScene *scene;

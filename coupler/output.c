@@ -89,7 +89,9 @@ static PetscErrorCode write_xdmf(DpCoupler dp)
     fprintf(f, "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%" PetscInt_FMT "\"/>\n", dp->frame_npore[i]);
     fprintf(f, "<Geometry GeometryType=\"XY\"><DataItem Dimensions=\"%" PetscInt_FMT " 2\" Format=\"HDF\">%s:/frames/%06" PetscInt_FMT "/pore_xy</DataItem></Geometry>\n",
             dp->frame_npore[i], h5, i);
-    fprintf(f, "<Attribute Name=\"pressure\" Center=\"Node\"><DataItem Dimensions=\"%" PetscInt_FMT "\" Format=\"HDF\">%s:/frames/%06" PetscInt_FMT "/pore_pressure</DataItem></Attribute>\n</Grid>\n",
+    fprintf(f, "<Attribute Name=\"pressure\" Center=\"Node\"><DataItem Dimensions=\"%" PetscInt_FMT "\" Format=\"HDF\">%s:/frames/%06" PetscInt_FMT "/pore_pressure</DataItem></Attribute>\n",
+            dp->frame_npore[i], h5, i);
+    fprintf(f, "<Attribute Name=\"gas\" Center=\"Node\"><DataItem Dimensions=\"%" PetscInt_FMT "\" NumberType=\"Char\" Format=\"HDF\">%s:/frames/%06" PetscInt_FMT "/pore_gas</DataItem></Attribute>\n</Grid>\n",
             dp->frame_npore[i], h5, i);
   }
   fprintf(f, "</Grid>\n</Domain>\n</Xdmf>\n");
@@ -142,6 +144,15 @@ PetscErrorCode DpOutputFrame(DpCoupler dp)
     dims[0] = (hsize_t)npore;
     PetscCall(PnH5WriteDataset(g, "pore_xy", H5T_NATIVE_DOUBLE, 2, dims, node, "m"));
     PetscCall(PnH5WriteDataset(g, "pore_pressure", H5T_NATIVE_DOUBLE, 1, dims, p, "Pa"));
+    {
+      const PnPhase *phase;
+      unsigned char *gas;
+      PetscCall(PnNetworkGetPhases(dp->net, &phase));
+      PetscCall(PetscMalloc1(npore + 1, &gas));
+      for (PetscInt i = 0; i < npore; i++) gas[i] = phase[i] == PN_GAS;
+      PetscCall(PnH5WriteDataset(g, "pore_gas", H5T_NATIVE_UCHAR, 1, dims, gas, "1 gas, 0 brine"));
+      PetscCall(PetscFree(gas));
+    }
   }
   H5Gclose(g);
   PN_H5CHECK(H5Fflush(dp->h5, H5F_SCOPE_GLOBAL), "flush the output file");

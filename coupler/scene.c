@@ -5,8 +5,9 @@
 extern const DpScene DpSceneUniaxialFlow; /* scene_uniaxial_flow.c */
 extern const DpScene DpSceneTerzaghi;     /* scene_terzaghi.c */
 extern const DpScene DpSceneHold;         /* scene_hold.c */
+extern const DpScene DpSceneGasInjection; /* scene_gas_injection.c */
 
-static const DpScene *const scenes[] = {&DpSceneUniaxialFlow, &DpSceneTerzaghi, &DpSceneHold};
+static const DpScene *const scenes[] = {&DpSceneUniaxialFlow, &DpSceneTerzaghi, &DpSceneHold, &DpSceneGasInjection};
 
 PetscErrorCode DpSceneFind(const char *name, const DpScene **scene)
 {

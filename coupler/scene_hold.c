@@ -19,4 +19,4 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
   PetscFunctionReturn(0);
 }
 
-const DpScene DpSceneHold = {"hold", "the confined sample held, flow on, nothing else (benchmarks)", 0, NULL, start, NULL, NULL};
+const DpScene DpSceneHold = {"hold", "the confined sample held, flow on, nothing else (benchmarks)", 0, NULL, start, NULL, NULL, NULL};

@@ -127,6 +127,8 @@ PetscErrorCode PnNetworkGetEntryPressure(PnNetwork net, PetscInt t, double *p_en
  * conserved) or out through a held side; a brine pore with nowhere for its
  * brine to go is trapped and stays. Returns how many pores were invaded. */
 PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt *ninvaded);
+/* Whether a gas pore touches a box side (breakthrough at a drained side). */
+PetscErrorCode PnNetworkGasAtSide(PnNetwork net, PnSide side, PetscBool *reached);
 
 /* HDF5 file with grains, pores, throats and pressures, plus an XDMF
  * sidecar (path with .xmf) for ParaView. */

@@ -179,3 +179,12 @@ PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt *ninvaded)
   PetscCall(PetscFree(h.c));
   PetscFunctionReturn(0);
 }
+
+PetscErrorCode PnNetworkGasAtSide(PnNetwork net, PnSide side, PetscBool *reached)
+{
+  PetscFunctionBeginUser;
+  *reached = PETSC_FALSE;
+  for (PetscInt t = 0; t < net->nthroat && !*reached; t++)
+    if (net->throat[t].q == -1 - (PetscInt)side && net->phase[net->throat[t].p] == PN_GAS) *reached = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}

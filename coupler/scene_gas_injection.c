@@ -1,0 +1,211 @@
+/* Gas injection (the seed's subtask 4.3, DESIGN 5): the bonded sample,
+ * brine-saturated and drained at the top, the side walls held at sigma_h
+ * and the top at sigma_v, gas injected at a pore near a chosen point (by
+ * default the bottom centre). The gas cluster connected to the injector is
+ * one ideal gas at p_g (isothermal), fed at a constant standard volumetric
+ * rate (-gas_rate, at -gas_reference_pressure), or held at -gas_pressure.
+ * Every coupling interval, after the network follows the grains and the
+ * bonds, the gas invades in bursts (porenet's invasion percolation at the
+ * present pressures) with p_g updated between bursts, up to -gas_bursts;
+ * then the brine is solved and both pressures load the grains. The run ends
+ * when the gas reaches the drained top (breakthrough) or after
+ * -coupler_steps. */
+#include <math.h>
+#include <string.h>
+
+#include "coupler_impl.h"
+
+typedef struct {
+  PetscBool rate_mode;
+  double    rate, p_ref, p_hold, at[2];
+  PetscInt  burst_cap;
+  double    amount; /* isothermal gas amount as p V (Pa m^3) */
+  PetscInt  bursts, capped, injector;
+  PetscBool breakthrough;
+  FILE     *series;
+} GasInjection;
+
+static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
+{
+  GasInjection *s        = (GasInjection *)ctx;
+  PetscInt      two      = 2;
+  char          mode[16] = "rate";
+
+  PetscFunctionBeginUser;
+  s->rate      = 1e-12;
+  s->p_ref     = 1e5;
+  s->p_hold    = 2 * dp->sigma_v;
+  s->at[0]     = 0.5;
+  s->at[1]     = 0.1;
+  s->burst_cap = 20;
+  PetscOptionsBegin(dp->comm, NULL, "Scene gas-injection", NULL);
+  PetscCall(PetscOptionsString("-gas_mode", "Gas control: rate (ideal gas fed at -gas_rate) or pressure (held at -gas_pressure)", NULL, mode, mode, sizeof(mode), NULL));
+  PetscCall(PetscOptionsReal("-gas_rate", "Injection rate, standard volume per second at -gas_reference_pressure (m^3/s)", NULL, s->rate, &s->rate, NULL));
+  PetscCall(PetscOptionsReal("-gas_reference_pressure", "Pressure of the standard volume (Pa)", NULL, s->p_ref, &s->p_ref, NULL));
+  PetscCall(PetscOptionsReal("-gas_pressure", "Pressure mode: the gas pressure (Pa); default 2 sigma_v", NULL, s->p_hold, &s->p_hold, NULL));
+  PetscCall(PetscOptionsRealArray("-gas_injector", "Injector position as fractions of the sample's width and height", NULL, s->at, &two, NULL));
+  PetscCall(PetscOptionsInt("-gas_bursts", "Most invasion bursts per coupling interval", NULL, s->burst_cap, &s->burst_cap, NULL));
+  PetscOptionsEnd();
+  PetscCheck(!strcmp(mode, "rate") || !strcmp(mode, "pressure"), dp->comm, PETSC_ERR_ARG_WRONG, "-gas_mode %s: expected rate or pressure", mode);
+  s->rate_mode = !strcmp(mode, "rate") ? PETSC_TRUE : PETSC_FALSE;
+  PetscCheck(s->rate > 0 && s->p_ref > 0 && s->burst_cap >= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_rate, -gas_reference_pressure and -gas_bursts must be positive");
+  PetscCheck(s->at[0] >= 0 && s->at[0] <= 1 && s->at[1] >= 0 && s->at[1] <= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_injector %g,%g: fractions in [0, 1]", s->at[0], s->at[1]);
+  PetscFunctionReturn(0);
+}
+
+/* Volume of the gas pores (m^3). */
+static double gas_volume(DpCoupler dp)
+{
+  const PnPhase *phase;
+  const double  *vol;
+  PetscInt       npore;
+  double         V = 0;
+  PnNetworkGetSizes(dp->net, &npore, NULL);
+  PnNetworkGetPhases(dp->net, &phase);
+  PnNetworkGetPoreVolumes(dp->net, &vol);
+  for (PetscInt i = 0; i < npore; i++)
+    if (phase[i] == PN_GAS) V += vol[i];
+  return V;
+}
+
+static PetscErrorCode set_gas_pressure(DpCoupler dp, GasInjection *s)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PnNetworkSetGasPressure(dp->net, s->rate_mode ? s->amount / gas_volume(dp) : s->p_hold));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode start(DpCoupler dp, void *ctx)
+{
+  GasInjection *s = (GasInjection *)ctx;
+
+  PetscFunctionBeginUser;
+  for (int w = 0; w < PN_NSIDES; w++) {
+    dp->walls.control[w]  = w == PN_SIDE_YMIN ? DP_WALL_FIXED : DP_WALL_STRESS;
+    dp->walls.velocity[w] = 0;
+    dp->bc_type[w]        = w == PN_SIDE_YMAX ? PN_BC_PRESSURE : PN_BC_NOFLOW;
+  }
+  dp->bc_pressure[PN_SIDE_YMAX] = 0;
+  dp->scene_step0               = dp->step;
+  PetscCall(DpCouplerFlowStart(dp, 0));
+  if (dp->rank == 0) {
+    const double *node;
+    PetscInt      npore;
+    double        best = PETSC_MAX_REAL, x, y;
+    char          path[PETSC_MAX_PATH_LEN];
+    x = dp->walls.pos[PN_SIDE_XMIN] + s->at[0] * (dp->walls.pos[PN_SIDE_XMAX] - dp->walls.pos[PN_SIDE_XMIN]);
+    y = dp->walls.pos[PN_SIDE_YMIN] + s->at[1] * (dp->walls.pos[PN_SIDE_YMAX] - dp->walls.pos[PN_SIDE_YMIN]);
+    PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
+    PetscCall(PnNetworkGetPoreNodes(dp->net, &node));
+    for (PetscInt i = 0; i < npore; i++) {
+      const double d = PetscSqr(node[2 * i] - x) + PetscSqr(node[2 * i + 1] - y);
+      if (d < best) best = d, s->injector = i;
+    }
+    PetscCall(PnNetworkSetPhase(dp->net, s->injector, PN_GAS));
+    s->amount = 0; /* the injector starts at the brine's pressure, 0 */
+    PetscCall(set_gas_pressure(dp, s));
+    PetscCall(PetscSNPrintf(path, sizeof(path), "%s/gas_series.csv", dp->outdir));
+    s->series = fopen(path, "w");
+    PetscCheck(s->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
+    fprintf(s->series, "t,p_gas,gas_pores,gas_volume,broken_bonds,bursts\n");
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "gas-injection: injector pore %" PetscInt_FMT " at (%.4g, %.4g) mm; %s\n", s->injector, 1e3 * node[2 * s->injector],
+                          1e3 * node[2 * s->injector + 1], s->rate_mode ? "constant rate" : "constant pressure"));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Bursts: invade at the present pressures, let p_g follow the new gas
+ * volume, again, until nothing moves or the cap. Breakthrough when a gas
+ * pore reaches the drained top. */
+static PetscErrorCode before_solve(DpCoupler dp, void *ctx)
+{
+  GasInjection *s = (GasInjection *)ctx;
+  PetscInt      k, n = 1;
+
+  PetscFunctionBeginUser;
+  /* the injector moves with its grains; keep it gas after rebuilds */
+  {
+    const PetscInt *origin;
+    PetscCall(PnNetworkGetPoreOrigin(dp->net, &origin));
+    if (origin) {
+      PetscInt npore;
+      PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
+      for (PetscInt i = 0; i < npore; i++)
+        if (origin[i] == s->injector) {
+          s->injector = i;
+          break;
+        }
+    }
+    PetscCall(PnNetworkSetPhase(dp->net, s->injector, PN_GAS));
+  }
+  s->amount += s->p_ref * s->rate * dp->interval * dp->dt;
+  PetscCall(set_gas_pressure(dp, s));
+  for (k = 0; k < s->burst_cap && n; k++) {
+    PetscCall(PnNetworkInvade(dp->net, &n));
+    if (n) PetscCall(set_gas_pressure(dp, s));
+    s->bursts += n ? 1 : 0;
+  }
+  if (n) s->capped++;
+  if (!s->breakthrough) PetscCall(PnNetworkGasAtSide(dp->net, PN_SIDE_YMAX, &s->breakthrough));
+  if (s->breakthrough) dp->stop = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode report(DpCoupler dp, void *ctx)
+{
+  GasInjection *s = (GasInjection *)ctx;
+
+  PetscFunctionBeginUser;
+  if (dp->rank == 0) {
+    const PnPhase *phase;
+    const double  *p;
+    PetscInt       npore, ngas = 0;
+    PetscCall(PnNetworkGetPhases(dp->net, &phase));
+    PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
+    PetscCall(PnNetworkGetPressures(dp->net, &p));
+    for (PetscInt i = 0; i < npore; i++) ngas += phase[i] == PN_GAS;
+    fprintf(s->series, "%.9g,%.9g,%" PetscInt_FMT ",%.9g,%" PetscInt_FMT ",%" PetscInt_FMT "\n", DpCouplerSceneTime(dp), p[s->injector], ngas, gas_volume(dp), dp->nbroken, s->bursts);
+    fflush(s->series);
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "  gas: p_g %.5g Pa, %" PetscInt_FMT " gas pores, %" PetscInt_FMT " bursts (%" PetscInt_FMT " intervals at the cap)%s\n", p[s->injector], ngas, s->bursts,
+                          s->capped, s->breakthrough ? ", BREAKTHROUGH at the drained top" : ""));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Shape of the invaded region: principal axes of the second moment of the
+ * gas pore centres. */
+static PetscErrorCode finish(DpCoupler dp, void *ctx)
+{
+  GasInjection *s = (GasInjection *)ctx;
+
+  PetscFunctionBeginUser;
+  if (dp->rank == 0) {
+    const PnPhase *phase;
+    const double  *node;
+    PetscInt       npore, n = 0;
+    double         mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0, l1, l2, angle;
+    PetscCall(PnNetworkGetPhases(dp->net, &phase));
+    PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
+    PetscCall(PnNetworkGetPoreNodes(dp->net, &node));
+    for (PetscInt i = 0; i < npore; i++)
+      if (phase[i] == PN_GAS) mx += node[2 * i], my += node[2 * i + 1], n++;
+    mx /= n;
+    my /= n;
+    for (PetscInt i = 0; i < npore; i++)
+      if (phase[i] == PN_GAS) {
+        const double dx = node[2 * i] - mx, dy = node[2 * i + 1] - my;
+        sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
+      }
+    l1    = 0.5 * (sxx + syy) + sqrt(0.25 * PetscSqr(sxx - syy) + sxy * sxy);
+    l2    = 0.5 * (sxx + syy) - sqrt(0.25 * PetscSqr(sxx - syy) + sxy * sxy);
+    angle = 90 - fabs(atan2(2 * sxy, sxx - syy) * 0.5 * 180 / M_PI); /* of the major axis from vertical */
+    fclose(s->series);
+    s->series = NULL;
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "axis_angle_deg=%.4g aspect_ratio=%.4g broken_bonds=%" PetscInt_FMT " invaded_pores=%" PetscInt_FMT " breakthrough=%d bursts=%" PetscInt_FMT "\n", angle,
+                          l2 > 0 ? sqrt(l1 / l2) : INFINITY, dp->nbroken, n - 1, s->breakthrough ? 1 : 0, s->bursts));
+  }
+  PetscFunctionReturn(0);
+}
+
+const DpScene DpSceneGasInjection = {"gas-injection", "gas injected into the brine-saturated bonded sample: fracturing or capillary invasion", sizeof(GasInjection),
+                                     set_from_options, start, report, finish, before_solve};
