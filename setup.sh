@@ -32,8 +32,14 @@ fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
 
+# Case scripts call this script too; runs started side by side take turns
+# at the build instead of configuring one tree at once.
+mkdir -p build
+exec 9>build/.setup.lock
+flock 9
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j "$(nproc)"
+flock -u 9
 
 case "${1:-}" in
   "") ;;
