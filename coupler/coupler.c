@@ -2,6 +2,7 @@
  * and the per-step callback that carries bonds, walls, damping and the
  * coupling to the pore network. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <library.h> /* LIGGGHTS C library interface */
@@ -13,6 +14,24 @@
 #endif
 
 static PetscLogEvent DP_EVENT_DEM, DP_EVENT_BONDS, DP_EVENT_COUPLE;
+
+/* LIGGGHTS writes its errors to its log (its screen output is off, the
+ * progress lines are ours) and then exits the process; this makes its last
+ * word reach the user. */
+static char liggghts_log[PETSC_MAX_PATH_LEN];
+static int  liggghts_running;
+
+static void report_liggghts_exit(void)
+{
+  char  line[1024], last[1024] = "";
+  FILE *fp;
+  if (!liggghts_running || !(fp = fopen(liggghts_log, "r"))) return;
+  while (fgets(line, sizeof(line), fp))
+    if (!strncmp(line, "ERROR", 5)) PetscStrncpy(last, line, sizeof(last));
+  fclose(fp);
+  if (last[0]) fprintf(stderr, "dempore: LIGGGHTS stopped the run: %s(full log: %s)\n", last, liggghts_log);
+}
+
 
 PetscErrorCode DpCouplerCreate(MPI_Comm comm, DpCoupler *out)
 {
@@ -68,6 +87,7 @@ PetscErrorCode DpCouplerDestroy(DpCoupler *pdp)
   PetscFunctionBeginUser;
   if (!dp) PetscFunctionReturn(0);
   if (dp->lmp) lammps_close(dp->lmp);
+  liggghts_running = 0;
   PetscCall(PnNetworkDestroy(&dp->net));
   PetscCall(DpOutputClose(dp));
   PetscCall(PetscFree(dp->scene_ctx));
@@ -333,6 +353,11 @@ static PetscErrorCode step(DpCoupler dp, long ntimestep, double **fext)
   PetscCall(PetscLogEventBegin(DP_EVENT_BONDS, 0, 0, 0, 0));
   PetscCall(step_bonds(dp, &at, fext, advance ? at.dt : 0));
   PetscCall(DpWallsStep(&dp->walls, dp->comm, advance ? at.dt : 0, at.nlocal, at.x, at.radius, fext));
+  for (int s = 0; s < PN_NSIDES; s++)
+    PetscCheck((s % 2 ? -1 : 1) * (dp->walls.pos[s] - dp->dem_box[s]) > dp->rmax, dp->comm, PETSC_ERR_NOT_CONVERGED,
+               "the %s wall reached the edge of LIGGGHTS's domain at DEM step %ld: the sample blew open (a pore or gas pressure above the confining stress of "
+               "a stress-controlled wall?); the last frame in %s is intact",
+               PnSideNames[s], ntimestep, dp->h5path);
   PetscCall(PetscLogEventEnd(DP_EVENT_BONDS, 0, 0, 0, 0));
   if (dp->flow && advance && (ntimestep - dp->scene_step0) % dp->interval == 0) PetscCall(couple(dp, PETSC_FALSE));
   if (dp->flow)
@@ -401,17 +426,14 @@ PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n)
 
 static PetscErrorCode write_data_file(DpCoupler dp, const PnPack *pack, const char *path)
 {
-  FILE        *fp;
-  const double w = pack->box[1] - pack->box[0], hgt = pack->box[3] - pack->box[2];
+  FILE *fp;
 
   PetscFunctionBeginUser;
   fp = fopen(path, "w");
   PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
-  /* The LIGGGHTS box leaves room around the walls; a grain reaching its
-   * edge is a lost grain, which ends the run. */
   fprintf(fp, "dempore grains (SI units)\n\n%" PetscInt_FMT " atoms\n1 atom types\n\n", pack->n);
-  fprintf(fp, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n", pack->box[0] - 0.5 * w, pack->box[1] + 0.5 * w, pack->box[2] - 0.5 * hgt,
-          pack->box[3] + 0.5 * hgt, -dp->rmax, dp->rmax);
+  fprintf(fp, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n", dp->dem_box[0], dp->dem_box[1], dp->dem_box[2], dp->dem_box[3], -dp->rmax,
+          dp->rmax);
   for (PetscInt i = 0; i < pack->n; i++) fprintf(fp, "%" PetscInt_FMT " 1 %.17g %.17g %.17g %.17g 0\n", i + 1, 2 * pack->disk[i].r, dp->density, pack->disk[i].x, pack->disk[i].y);
   PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "error writing %s", path);
   PetscFunctionReturn(0);
@@ -430,6 +452,11 @@ static PetscErrorCode open_liggghts(DpCoupler dp, const char *datafile)
   fp = fopen(input, "r");
   PetscCheck(fp, dp->comm, PETSC_ERR_FILE_OPEN, "cannot read the LIGGGHTS input %s (set -dempore_inputs)", input);
   fclose(fp);
+  if (dp->rank == 0 && !liggghts_log[0]) {
+    PetscCall(PetscStrncpy(liggghts_log, logfile, sizeof(liggghts_log)));
+    atexit(report_liggghts_exit);
+  }
+  liggghts_running = 1;
   lammps_open(5, argv, dp->comm, &dp->lmp);
   PetscCall(command(dp, "variable datafile string %s", datafile));
   PetscCall(command(dp, "variable youngs equal %.17g", dp->youngs));
@@ -476,10 +503,18 @@ PetscErrorCode DpCouplerPrepare(DpCoupler dp)
   if (dp->rank == 0) {
     PetscCall(PetscMkdir(dp->outdir));
     PetscCall(PnPackRandomRect(dp->ngrain, dp->rmin, dp->rmax, dp->phi0, dp->aspect, (unsigned long)dp->seed, 0.02, &pack));
+    /* LIGGGHTS's domain leaves room around the walls; a grain reaching
+     * its edge would be lost. */
+    for (int d = 0; d < 2; d++) {
+      const double span = pack.box[2 * d + 1] - pack.box[2 * d];
+      dp->dem_box[2 * d]     = pack.box[2 * d] - 0.5 * span;
+      dp->dem_box[2 * d + 1] = pack.box[2 * d + 1] + 0.5 * span;
+    }
     PetscCall(write_data_file(dp, &pack, datafile));
   } else PetscCall(PetscMemzero(&pack, sizeof(pack)));
   PetscCall(PetscArraycpy(box, pack.box, 4));
   PetscCallMPI(MPI_Bcast(box, 4, MPI_DOUBLE, 0, dp->comm));
+  PetscCallMPI(MPI_Bcast(dp->dem_box, 4, MPI_DOUBLE, 0, dp->comm));
   PetscCall(PetscMalloc3(dp->ngrain, &dp->radius, 2 * dp->ngrain, &dp->pore_force, 3 * dp->ngrain, &dp->gather));
   PetscCall(PetscArrayzero(dp->pore_force, 2 * dp->ngrain));
   if (dp->rank == 0)

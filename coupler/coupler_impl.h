@@ -44,6 +44,7 @@ struct _p_DpCoupler {
   double   *radius; /* per grain (id - 1) */
   char      outdir[PETSC_MAX_PATH_LEN], inputs[PETSC_MAX_PATH_LEN];
   DpWalls   walls;
+  double    dem_box[4]; /* LIGGGHTS's domain: the walls must stay inside it */
 
   /* bonds */
   const DpBondLaw *bond_law;
