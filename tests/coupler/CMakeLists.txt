@@ -32,3 +32,11 @@ set_tests_properties(dempore_terzaghi PROPERTIES TIMEOUT 1200 LABELS long)
 # A grain pushed out of the sample ends the run clearly, output readable.
 add_test(NAME dempore_lost_grain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lost_grain.sh $<TARGET_FILE:dempore>)
 set_tests_properties(dempore_lost_grain PROPERTIES TIMEOUT 300)
+
+# Gas-driven fracture under sigma_h = sigma_v / 2 (cases/gas_fracture,
+# seed 1): the invaded region grows vertical and long. The issue's bounds
+# for one realisation: major axis within 20 degrees of vertical, aspect
+# ratio at least 2 (measured 7.1 degrees and 15.7).
+add_test(NAME dempore_gas_fracture COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore>
+         "axis_angle_deg<20 aspect_ratio>2 invaded_pores>10" -- -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts)
+set_tests_properties(dempore_gas_fracture PROPERTIES TIMEOUT 300)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Run a dempore scene and check key=value results of its last line:
 #   scene_check.sh DEMPORE "key<max ..." -- [dempore options]
-# A check "a/b~tol" asserts |a/b - 1| <= tol; "key<max" asserts key <= max.
+# A check "a/b~tol" asserts |a/b - 1| <= tol; "key<max" asserts key <= max;
+# "key>min" asserts key >= min.
 set -u
 dempore=$1
 checks=$2
@@ -19,10 +20,15 @@ for c in $checks; do
     va=$(sed -n "s/.* $a=\([^ ]*\).*/\1/p" <<<" $last") vb=$(sed -n "s/.* $b=\([^ ]*\).*/\1/p" <<<" $last")
     ok=$(awk -v a="$va" -v b="$vb" -v t="$tol" 'BEGIN { d = a / b - 1; if (d < 0) d = -d; print (d <= t) ? 1 : 0 }')
     echo "check |$a/$b - 1| = $(awk -v a="$va" -v b="$vb" 'BEGIN { d = a / b - 1; print (d < 0 ? -d : d) }') <= $tol: $([ "$ok" = 1 ] && echo ok || echo FAIL)"
+  elif [[ $c == *">"* ]]; then
+    key=${c%>*} min=${c#*>}
+    v=$(sed -n "s/.* $key=\([^ ]*\).*/\1/p" <<<" $last")
+    ok=$(awk -v v="$v" -v m="$min" 'BEGIN { print (v != "" && v >= m) ? 1 : 0 }')
+    echo "check $key = $v >= $min: $([ "$ok" = 1 ] && echo ok || echo FAIL)"
   else
     key=${c%<*} max=${c#*<}
     v=$(sed -n "s/.* $key=\([^ ]*\).*/\1/p" <<<" $last")
-    ok=$(awk -v v="$v" -v m="$max" 'BEGIN { print (v <= m) ? 1 : 0 }')
+    ok=$(awk -v v="$v" -v m="$max" 'BEGIN { print (v != "" && v <= m) ? 1 : 0 }')
     echo "check $key = $v <= $max: $([ "$ok" = 1 ] && echo ok || echo FAIL)"
   fi
   [ "$ok" = 1 ] || fail=1
