@@ -4,20 +4,15 @@
 # (E, K_f) pair; c predicted from S = n / K_f + alpha / K_v against c fitted
 # to the DEM-coupled outflow. Writes a table and consolidation.png.
 #   cases/consolidation_sweep/run.sh [dempore options]
-set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-top=$(cd "$here/../.." && pwd)
-"$top/setup.sh" >/dev/null
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-mkdir -p "$here/out"
-table="$here/out/table.csv"
+source "$(dirname "$0")/../dempore_case.sh"
+table="$out/table.csv"
 echo "E_Pa,Kf_Pa,Kv_Pa,alpha,n,c_predicted,c_fitted,err_qout" >"$table"
 printf "%8s %8s %10s %7s %7s %12s %12s %7s %8s\n" E K_f K_v alpha n c_pred c_fit ratio err_qout
 for pair in ${PAIRS:-1e8:2.2e9 1e8:2.2e7 1e8:2.2e6 3e8:2.2e9}; do
   E=${pair%:*} Kf=${pair#*:}
-  out="$here/out/E${E}_Kf${Kf}"
+  out="$out/E${E}_Kf${Kf}"
   mkdir -p "$out"
-  "$top/build/coupler/dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -dem_youngs "$E" -porenet_bulk_modulus "$Kf" -dempore_out "$out" "$@" >"$out/run.log" 2>&1 ||
+  "$dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -dem_youngs "$E" -porenet_bulk_modulus "$Kf" -dempore_out "$out" "$@" >"$out/run.log" 2>&1 ||
     { echo "E $E K_f $Kf: failed, see $out/run.log"; continue; }
   last=$(grep '^k=' "$out/run.log")
   get() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<" $last"; }
@@ -25,7 +20,7 @@ for pair in ${PAIRS:-1e8:2.2e9 1e8:2.2e7 1e8:2.2e6 3e8:2.2e9}; do
   awk -v E="$E" -v Kf="$Kf" -v Kv="$(get Kv)" -v a="$(get alpha)" -v n="$(get n)" -v c="$(get c)" -v cf="$(get c_fit)" -v eo="$(get err_qout)" \
     'BEGIN { printf "%8s %8s %10.4g %7.4f %7.4f %12.5g %12.5g %7.4f %8.4f\n", E, Kf, Kv, a, n, c, cf, cf / c, eo }'
 done
-/usr/bin/python3 - "$table" "$here/out/consolidation.png" <<'PY'
+/usr/bin/python3 - "$table" "$out/consolidation.png" <<'PY'
 import sys
 import matplotlib
 matplotlib.use("Agg")

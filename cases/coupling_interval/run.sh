@@ -4,18 +4,13 @@
 # interval: wall time, the coupler's share, and the errors against 1D
 # diffusion. Override the intervals with INTERVALS="10 100".
 #   cases/coupling_interval/run.sh [dempore options]  -> table on stdout, runs in out/
-set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-top=$(cd "$here/../.." && pwd)
-"$top/setup.sh" >/dev/null
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-mkdir -p "$here/out"
+source "$(dirname "$0")/../dempore_case.sh"
 printf "%-9s %9s %9s %9s %9s %9s %9s\n" interval wall_s coupler err_qin err_qout err_p c_fit/c
 for n in ${INTERVALS:-1000 100 10 1}; do
-  out="$here/out/interval_$n"
+  out="$out/interval_$n"
   mkdir -p "$out"
   start=$(date +%s.%N)
-  if ! "$top/build/coupler/dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -coupler_interval "$n" -dempore_out "$out" "$@" >"$out/run.log" 2>&1; then
+  if ! "$dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -coupler_interval "$n" -dempore_out "$out" "$@" >"$out/run.log" 2>&1; then
     printf "%-9s failed at step %s: %s\n" "$n" "$(grep '^t ' "$out/run.log" | tail -1 | awk '{print $5}')" \
       "$(grep -m1 -A2 'Error Message' "$out/run.log" | tail -1 | sed 's/^\[0\]PETSC ERROR: //')"
     continue

@@ -5,18 +5,13 @@
 # plus the per-step callback), the per-step bonds and walls, and the
 # coupling step's stages (update, geometry, assembly, solve, forces).
 #   SIZES="1000 10000" STEPS=2000 cases/dempore_bench/run.sh [dempore options]
-set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-top=$(cd "$here/../.." && pwd)
-"$top/setup.sh" >/dev/null
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+source "$(dirname "$0")/../dempore_case.sh"
 steps=${STEPS:-2000}
-mkdir -p "$here/out"
 printf "%8s %11s %11s %12s %11s %9s %9s %9s %9s %9s\n" grains "DEM us/st" "bonds us/st" "couple ms" "us/grain" update geometry assemble solve forces
 for n in ${SIZES:-1000 10000}; do
-  out="$here/out/n$n"
+  out="$out/n$n"
   mkdir -p "$out"
-  "$top/build/coupler/dempore" -dempore_scene hold -dem_grains "$n" -dem_youngs 1e8 -coupler_interval 10 -coupler_steps "$steps" \
+  "$dempore" -dempore_scene hold -dem_grains "$n" -dem_youngs 1e8 -coupler_interval 10 -coupler_steps "$steps" \
     -coupler_report "$steps" -dempore_out "$out" -log_view "$@" >"$out/run.log" 2>&1
   # Event lines: name count ratio time ...; the scene's steps are the last
   # `steps` of DpBondsWalls' count, the coupling steps DpCouple's.

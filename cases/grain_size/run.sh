@@ -6,19 +6,14 @@
 # Kozeny-Carman trend d^2 n^3 / (180 (1 - n)^2) (a 3D reference, not an
 # identity in 2D).
 #   cases/grain_size/run.sh [dempore options]   -> table on stdout
-set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-top=$(cd "$here/../.." && pwd)
-"$top/setup.sh" >/dev/null
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-mkdir -p "$here/out"
+source "$(dirname "$0")/../dempore_case.sh"
 printf "%6s %10s %12s %12s %10s %12s\n" scale d_mean_mm k_m2 k/d^2 porosity KC/d^2
 for s in ${SCALES:-0.5 1 2 4}; do
-  out="$here/out/s$s"
+  out="$out/s$s"
   mkdir -p "$out"
   rmin=$(awk -v s="$s" 'BEGIN { print 0.4e-3 * s }')
   rmax=$(awk -v s="$s" 'BEGIN { print 0.6e-3 * s }')
-  "$top/build/coupler/dempore" -dempore_scene uniaxial-flow -dem_grains 200 -dem_youngs 1e8 -dem_rmin "$rmin" -dem_rmax "$rmax" \
+  "$dempore" -dempore_scene uniaxial-flow -dem_grains 200 -dem_youngs 1e8 -dem_rmin "$rmin" -dem_rmax "$rmax" \
     -coupler_steps 2000 -coupler_report 2000 -uniaxial_drained_steps 20000 -dempore_out "$out" "$@" >"$out/run.log" 2>&1
   last=$(grep '^k=' "$out/run.log")
   get() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<" $last"; }

@@ -5,12 +5,6 @@
 # k and n (lines).
 #   cases/uniaxial_flow/run.sh [dempore options]  -> cases/uniaxial_flow/out/
 # Extra options override case.opts (e.g. -coupler_interval 100).
-set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-top=$(cd "$here/../.." && pwd)
-"$top/setup.sh" >/dev/null
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-out=${OUT:-$here/out}
-mkdir -p "$out"
-"$top/build/coupler/dempore" -options_file "$here/case.opts" -dempore_out "$out" "$@" | tee "$out/run.log"
+source "$(dirname "$0")/../dempore_case.sh"
+"$dempore" -options_file "$here/case.opts" -dempore_out "$out" "$@" | tee "$out/run.log"
 /usr/bin/python3 "$here/plot.py" "$out"
