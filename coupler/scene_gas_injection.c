@@ -13,7 +13,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "coupler_impl.h"
+#include "scene_util.h"
 
 typedef struct {
   PetscBool rate_mode;
@@ -75,18 +75,16 @@ static PetscErrorCode set_gas_pressure(DpCoupler dp, GasInjection *s)
   PetscFunctionReturn(0);
 }
 
+/* Sides held at sigma_h, the top at sigma_v, the base fixed. */
+static const DpWallControl confined[PN_NSIDES] = {DP_WALL_STRESS, DP_WALL_STRESS, DP_WALL_FIXED, DP_WALL_STRESS};
+
 static PetscErrorCode start(DpCoupler dp, void *ctx)
 {
   GasInjection *s = (GasInjection *)ctx;
 
   PetscFunctionBeginUser;
-  for (int w = 0; w < PN_NSIDES; w++) {
-    dp->walls.control[w]  = w == PN_SIDE_YMIN ? DP_WALL_FIXED : DP_WALL_STRESS;
-    dp->walls.velocity[w] = 0;
-    dp->bc_type[w]        = w == PN_SIDE_YMAX ? PN_BC_PRESSURE : PN_BC_NOFLOW;
-  }
-  dp->bc_pressure[PN_SIDE_YMAX] = 0;
-  dp->scene_step0               = dp->step;
+  DpSetCell(dp, confined, PN_SIDE_YMAX);
+  dp->scene_step0 = dp->step;
   PetscCall(DpCouplerFlowStart(dp, 0));
   if (dp->rank == 0) {
     const double *node;

@@ -60,8 +60,7 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
   s->pe.Kv = s->pe.Kv_reload;
   dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v - s->q;
   PetscCall(DpCouplerRunSteps(dp, s->rest_steps));
-  for (int w = 0; w < PN_NSIDES; w++) dp->bc_type[w] = w == PN_SIDE_YMAX ? PN_BC_PRESSURE : PN_BC_NOFLOW;
-  dp->bc_pressure[PN_SIDE_YMAX] = 0;
+  DpSetCell(dp, DpOedometer, PN_SIDE_YMAX);
   dp->scene_step0               = dp->step;
   PetscCall(DpCouplerFlowStart(dp, 0));
   PetscCall(DpMeasureNetwork(dp, &s->pe));

@@ -2,6 +2,18 @@
 
 #include "scene_util.h"
 
+const DpWallControl DpOedometer[PN_NSIDES] = {DP_WALL_FIXED, DP_WALL_FIXED, DP_WALL_FIXED, DP_WALL_STRESS};
+
+void DpSetCell(DpCoupler dp, const DpWallControl control[PN_NSIDES], PnSide drained)
+{
+  for (int w = 0; w < PN_NSIDES; w++) {
+    dp->walls.control[w]  = control[w];
+    dp->walls.velocity[w] = 0;
+    dp->bc_type[w]        = w == (int)drained ? PN_BC_PRESSURE : PN_BC_NOFLOW;
+    dp->bc_pressure[w]    = 0;
+  }
+}
+
 static double height(DpCoupler dp)
 {
   return dp->walls.pos[PN_SIDE_YMAX] - dp->walls.pos[PN_SIDE_YMIN];
@@ -59,10 +71,7 @@ PetscErrorCode DpMeasureDrained(DpCoupler dp, double ds, PetscInt steps, DpPoroe
   PnNetwork probe = NULL;
 
   PetscFunctionBeginUser;
-  for (int w = 0; w < PN_NSIDES; w++) {
-    dp->walls.control[w]  = w == PN_SIDE_YMAX ? DP_WALL_STRESS : DP_WALL_FIXED;
-    dp->walls.velocity[w] = 0;
-  }
+  DpSetCell(dp, DpOedometer, PN_SIDE_YMAX);
   dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v;
   PetscCall(drained_stage(dp, steps));
   H0 = height(dp);

@@ -23,6 +23,13 @@ typedef struct {
   double S, c;         /* storage n / K_f + alpha / K_v (1/Pa), c = k / (mu S) (m^2/s) */
 } DpPoroelastic;
 
+/* The cell of a scene: walls with the given controls, at rest, and one
+ * drained side held at p = 0, the others closed. The walls' stress
+ * targets stay as they are. */
+void DpSetCell(DpCoupler dp, const DpWallControl control[PN_NSIDES], PnSide drained);
+/* The oedometer: base and sides fixed, top stress-controlled. */
+extern const DpWallControl DpOedometer[PN_NSIDES];
+
 /* Oedometric cell: side walls and base fixed, the top wall stress
  * controlled at sigma_v. Then unload the top by dsigma and reload, steps
  * DEM steps per stage: K_v and alpha. Collective. */
