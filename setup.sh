@@ -2,7 +2,9 @@
 # Installs the Debian packages this project uses (only those missing),
 # configures and builds into build/, then runs what was asked:
 #   ./setup.sh          install and build
-#   ./setup.sh run      ... and run the main job on the built-in default case
+#   ./setup.sh run      ... and run the main job on the built-in default case:
+#                       gas injected into a bonded, brine-saturated sample
+#                       (cases/gas_fracture), a picture and an HDF5 file
 #   ./setup.sh test     ... and run the default ctest suite (all but the
 #                       tests labelled long; run those with ctest -L long)
 set -euo pipefail
@@ -43,7 +45,7 @@ flock -u 9
 
 case "${1:-}" in
   "") ;;
-  run)  shift; exec build/porenet/porenet demo "$@" ;;
+  run)  shift; exec cases/gas_fracture/run.sh "$@" ;;
   test) shift; cd build && exec ctest --output-on-failure -j "$(nproc)" -LE long "$@" ;;
   *) echo "setup: unknown command '$1' (expected: run, test)" >&2; exit 2 ;;
 esac
