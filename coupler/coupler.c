@@ -304,16 +304,7 @@ static PetscErrorCode couple(DpCoupler dp, PetscBool first)
   PetscCall(PetscMalloc1(2 * dp->ngrain, &xy));
   PetscCall(DpCouplerGatherGrains(dp, xy));
   if (dp->rank == 0) {
-    for (PetscInt i = 0; i < dp->ngrain; i++) {
-      dp->disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
-      for (int s = 0; s < PN_NSIDES; s++) {
-        const double inside = (s % 2 ? -1 : 1) * ((s < 2 ? xy[2 * i] : xy[2 * i + 1]) - dp->walls.pos[s]);
-        PetscCheck(inside >= 0, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
-                   "grain %" PetscInt_FMT " left the sample through the %s wall at DEM step %ld (%g m beyond it); the last frame in %s is intact. "
-                   "With stiff brine a coupling interval longer than the sample's undrained response (-coupler_interval) does this",
-                   i + 1, PnSideNames[s], dp->step, -inside, dp->h5path);
-      }
-    }
+    for (PetscInt i = 0; i < dp->ngrain; i++) dp->disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
     PetscCall(PnNetworkSetBox(dp->net, dp->walls.pos));
     if (first) {
       PetscCall(PnNetworkSetDisks(dp->net, dp->ngrain, dp->disk));
@@ -353,6 +344,17 @@ static PetscErrorCode step(DpCoupler dp, long ntimestep, double **fext)
   PetscCall(PetscLogEventBegin(DP_EVENT_BONDS, 0, 0, 0, 0));
   PetscCall(step_bonds(dp, &at, fext, advance ? at.dt : 0));
   PetscCall(DpWallsStep(&dp->walls, dp->comm, advance ? at.dt : 0, at.nlocal, at.x, at.radius, fext));
+  /* A grain past a wall by more than its radius has gone through it: the
+   * run is lost (a force the wall could not hold), say so now rather than
+   * when LIGGGHTS loses the grain. */
+  for (int i = 0; i < at.nlocal; i++)
+    for (int s = 0; s < PN_NSIDES; s++) {
+      const double inside = (s % 2 ? -1 : 1) * (at.x[i][s / 2] - dp->walls.pos[s]);
+      PetscCheck(inside > -at.radius[i], PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+                 "grain %d went through the %s wall at DEM step %ld (%g m beyond it, speed %g m/s); the last frame in %s is intact. "
+                 "With stiff brine a coupling interval longer than the sample's undrained response (-coupler_interval) does this",
+                 at.tag[i], PnSideNames[s], ntimestep, -inside, hypot(at.v[i][0], at.v[i][1]), dp->h5path);
+    }
   for (int s = 0; s < PN_NSIDES; s++)
     PetscCheck((s % 2 ? -1 : 1) * (dp->walls.pos[s] - dp->dem_box[s]) > dp->rmax, dp->comm, PETSC_ERR_NOT_CONVERGED,
                "the %s wall reached the edge of LIGGGHTS's domain at DEM step %ld: the sample blew open (a pore or gas pressure above the confining stress of "

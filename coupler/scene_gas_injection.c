@@ -170,8 +170,44 @@ static PetscErrorCode report(DpCoupler dp, void *ctx)
   PetscFunctionReturn(0);
 }
 
+static PetscInt root_of(PetscInt *parent, PetscInt i)
+{
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+/* Branches: the separate gas paths that cross a circle of radius R0 around
+ * the injector, i.e. the connected parts of the gas beyond it. */
+static PetscErrorCode count_branches(DpCoupler dp, const GasInjection *s, double R0, PetscInt *branches)
+{
+  const PnPhase *phase;
+  const double  *node;
+  PetscInt       npore, nthroat, *parent;
+  const double  *c;
+
+  PetscFunctionBeginUser;
+  PetscCall(PnNetworkGetPhases(dp->net, &phase));
+  PetscCall(PnNetworkGetSizes(dp->net, &npore, &nthroat));
+  PetscCall(PnNetworkGetPoreNodes(dp->net, &node));
+  c = &node[2 * s->injector];
+  PetscCall(PetscMalloc1(npore, &parent));
+  for (PetscInt i = 0; i < npore; i++) parent[i] = i;
+#define BEYOND(i) (phase[i] == PN_GAS && PetscSqr(node[2 * (i)] - c[0]) + PetscSqr(node[2 * (i) + 1] - c[1]) >= R0 * R0)
+  for (PetscInt t = 0; t < nthroat; t++) {
+    PetscInt p, q;
+    PetscCall(PnNetworkGetThroatPores(dp->net, t, &p, &q));
+    if (q >= 0 && BEYOND(p) && BEYOND(q)) parent[root_of(parent, p)] = root_of(parent, q);
+  }
+  *branches = 0;
+  for (PetscInt i = 0; i < npore; i++)
+    if (BEYOND(i) && root_of(parent, i) == i) (*branches)++;
+#undef BEYOND
+  PetscCall(PetscFree(parent));
+  PetscFunctionReturn(0);
+}
+
 /* Shape of the invaded region: principal axes of the second moment of the
- * gas pore centres. */
+ * gas pore centres; and its branches. */
 static PetscErrorCode finish(DpCoupler dp, void *ctx)
 {
   GasInjection *s = (GasInjection *)ctx;
@@ -180,7 +216,7 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
   if (dp->rank == 0) {
     const PnPhase *phase;
     const double  *node;
-    PetscInt       npore, n = 0;
+    PetscInt       npore, n = 0, branches = 0;
     double         mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0, l1, l2, angle;
     PetscCall(PnNetworkGetPhases(dp->net, &phase));
     PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
@@ -197,10 +233,11 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
     l1    = 0.5 * (sxx + syy) + sqrt(0.25 * PetscSqr(sxx - syy) + sxy * sxy);
     l2    = 0.5 * (sxx + syy) - sqrt(0.25 * PetscSqr(sxx - syy) + sxy * sxy);
     angle = 90 - fabs(atan2(2 * sxy, sxx - syy) * 0.5 * 180 / M_PI); /* of the major axis from vertical */
+    PetscCall(count_branches(dp, s, 3 * (dp->rmin + dp->rmax), &branches));
     fclose(s->series);
     s->series = NULL;
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "axis_angle_deg=%.4g aspect_ratio=%.4g broken_bonds=%" PetscInt_FMT " invaded_pores=%" PetscInt_FMT " breakthrough=%d bursts=%" PetscInt_FMT "\n", angle,
-                          l2 > 0 ? sqrt(l1 / l2) : INFINITY, dp->nbroken, n - 1, s->breakthrough ? 1 : 0, s->bursts));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "axis_angle_deg=%.4g aspect_ratio=%.4g branches=%" PetscInt_FMT " broken_bonds=%" PetscInt_FMT " invaded_pores=%" PetscInt_FMT " breakthrough=%d bursts=%" PetscInt_FMT "\n",
+                          angle, l2 > 0 ? sqrt(l1 / l2) : INFINITY, branches, dp->nbroken, n - 1, s->breakthrough ? 1 : 0, s->bursts));
   }
   PetscFunctionReturn(0);
 }

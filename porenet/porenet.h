@@ -127,6 +127,8 @@ PetscErrorCode PnNetworkGetEntryPressure(PnNetwork net, PetscInt t, double *p_en
  * conserved) or out through a held side; a brine pore with nowhere for its
  * brine to go is trapped and stays. Returns how many pores were invaded. */
 PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt *ninvaded);
+/* The pores of throat t: q < 0 for a throat to box side -1 - q. */
+PetscErrorCode PnNetworkGetThroatPores(PnNetwork net, PetscInt t, PetscInt *p, PetscInt *q);
 /* Whether a gas pore touches a box side (breakthrough at a drained side). */
 PetscErrorCode PnNetworkGasAtSide(PnNetwork net, PnSide side, PetscBool *reached);
 

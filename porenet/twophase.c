@@ -188,3 +188,12 @@ PetscErrorCode PnNetworkGasAtSide(PnNetwork net, PnSide side, PetscBool *reached
     if (net->throat[t].q == -1 - (PetscInt)side && net->phase[net->throat[t].p] == PN_GAS) *reached = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
+
+PetscErrorCode PnNetworkGetThroatPores(PnNetwork net, PetscInt t, PetscInt *p, PetscInt *q)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(t >= 0 && t < net->nthroat, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "throat %" PetscInt_FMT " is not in [0, %" PetscInt_FMT ")", t, net->nthroat);
+  *p = net->throat[t].p;
+  *q = net->throat[t].q;
+  PetscFunctionReturn(0);
+}

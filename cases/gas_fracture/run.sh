@@ -2,7 +2,8 @@
 # Gas injection into the bonded, brine-saturated sample under sigma_h <
 # sigma_v (case.opts): the picture at three times (grains, broken bonds red,
 # gas-invaded pores green) and, as the last line, the measured shape:
-# axis_angle_deg (major axis of the invaded pores from vertical),
+# axis_angle_deg (major axis of the invaded pores from vertical), branches
+# (separate gas paths crossing a circle of 3 mean diameters around the injector),
 # aspect_ratio, broken_bonds, invaded_pores, breakthrough, bursts.
 #   cases/gas_fracture/run.sh [dempore options, e.g. -dem_sigma_h 1e5 -dem_seed 2]
 source "$(dirname "$0")/../dempore_case.sh"

@@ -12,7 +12,7 @@ trap 'rm -rf "$tmp"' EXIT
 "$dempore" -dempore_out "$tmp" -dem_grains 200 -dem_youngs 1e8 -porenet_viscosity 0.5 -coupler_interval 1000 -coupler_steps 100000 \
   -coupler_report 5000 -uniaxial_drained_steps 20000 >"$tmp/log" 2>&1
 rc=$?
-msg=$(grep -m1 'left the sample through' "$tmp/log" | sed 's/^\[0\]PETSC ERROR: //')
+msg=$(grep -m1 'went through the' "$tmp/log" | sed 's/^\[0\]PETSC ERROR: //')
 echo "exit $rc: $msg"
 [ $rc -ne 0 ] && [ $rc -lt 128 ] && [ -n "$msg" ] || exit 1
 /usr/bin/python3 -c "
