@@ -344,13 +344,13 @@ static PetscErrorCode step(DpCoupler dp, long ntimestep, double **fext)
   PetscCall(PetscLogEventBegin(DP_EVENT_BONDS, 0, 0, 0, 0));
   PetscCall(step_bonds(dp, &at, fext, advance ? at.dt : 0));
   PetscCall(DpWallsStep(&dp->walls, dp->comm, advance ? at.dt : 0, at.nlocal, at.x, at.radius, fext));
-  /* A grain past a wall by more than its radius has gone through it: the
-   * run is lost (a force the wall could not hold), say so now rather than
-   * when LIGGGHTS loses the grain. */
+  /* A grain whose centre is past a wall has gone through it (the overlap
+   * is more than its radius): the run is lost (a force the wall could not
+   * hold); say so now rather than when LIGGGHTS loses the grain. */
   for (int i = 0; i < at.nlocal; i++)
     for (int s = 0; s < PN_NSIDES; s++) {
       const double inside = (s % 2 ? -1 : 1) * (at.x[i][s / 2] - dp->walls.pos[s]);
-      PetscCheck(inside > -at.radius[i], PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+      PetscCheck(inside > 0, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
                  "grain %d went through the %s wall at DEM step %ld (%g m beyond it, speed %g m/s); the last frame in %s is intact. "
                  "With stiff brine a coupling interval longer than the sample's undrained response (-coupler_interval) does this",
                  at.tag[i], PnSideNames[s], ntimestep, -inside, hypot(at.v[i][0], at.v[i][1]), dp->h5path);
