@@ -1,5 +1,6 @@
 /* The bond-law table and bond creation at contacts. */
 #include <math.h>
+#include <stdint.h>
 
 #include "bond.h"
 #include "registry.h"
@@ -34,7 +35,19 @@ void DpBondUnpack(const double *buf, DpBond *b)
   b->broke_mode  = code % 4;
 }
 
-PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double lambda, double h, PetscInt *nbond, DpBond **bonds)
+/* A uniform number in [0, 1) from a pair of indices (splitmix64). */
+static double pair_uniform(PetscInt i, PetscInt j)
+{
+  uint64_t z = ((uint64_t)i << 32) ^ (uint64_t)j;
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return (double)(z >> 11) / 9007199254740992.0;
+}
+
+PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double fraction, double lambda, double h, PetscInt *nbond,
+                                 DpBond **bonds)
 {
   double   lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {PETSC_MIN_REAL, PETSC_MIN_REAL}, rmax = 0, cell;
   PetscInt nx, ny, *head, *next, cap = 4 * n + 16, nb = 0;
@@ -67,7 +80,7 @@ PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, 
           double dx = xy[2 * j] - xy[2 * i], dy = xy[2 * j + 1] - xy[2 * i + 1], L;
           if (j <= i) continue;
           L = sqrt(dx * dx + dy * dy);
-          if (L - r[i] - r[j] > gap_tol) continue;
+          if (L - r[i] - r[j] > gap_tol || pair_uniform(i, j) >= fraction) continue;
           if (nb == cap) {
             DpBond *grown;
             PetscCall(PetscMalloc1(2 * cap, &grown));

@@ -69,9 +69,11 @@ extern const DpBondLaw DpBondLawLinearBrittle; /* bond_linear_brittle.c */
 void DpBondPack(const DpBond *b, double *buf);
 void DpBondUnpack(const double *buf, DpBond *b);
 
-/* Bonds between every pair of disks whose surface gap is at most gap_tol
- * (m), with rest length the present centre distance and cross-section
- * 2 lambda min(r) h. O(n) with a cell list. */
-PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double lambda, double h, PetscInt *nbond, DpBond **bonds);
+/* Bonds between pairs of disks whose surface gap is at most gap_tol (m),
+ * each pair kept with probability fraction (a hash of the pair, the same on
+ * every rank and run), with rest length the present centre distance and
+ * cross-section 2 lambda min(r) h. O(n) with a cell list. */
+PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double fraction, double lambda, double h, PetscInt *nbond,
+                                 DpBond **bonds);
 
 #endif

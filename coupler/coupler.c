@@ -61,6 +61,7 @@ PetscErrorCode DpCouplerCreate(MPI_Comm comm, DpCoupler *out)
   dp->settle_steps   = 5000;
   dp->bond_par       = (DpBondParams){.kn = 0, .ks = 0, .sigma_t = 1e6, .tau = 1e6};
   dp->bond_lambda    = 1;
+  dp->bond_fraction  = 1;
   dp->interval       = 10;
   dp->report_steps   = 1000;
   dp->scene_steps    = 10000;
@@ -138,6 +139,7 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(PetscOptionsReal("-bond_sigma_t", "Bond tensile strength (Pa); 0 for an unbonded sample", NULL, dp->bond_par.sigma_t, &dp->bond_par.sigma_t, NULL));
   PetscCall(PetscOptionsReal("-bond_tau", "Bond shear strength (Pa)", NULL, dp->bond_par.tau, &dp->bond_par.tau, NULL));
   PetscCall(PetscOptionsReal("-bond_lambda", "Bond radius / smaller grain radius", NULL, dp->bond_lambda, &dp->bond_lambda, NULL));
+  PetscCall(PetscOptionsReal("-bond_fraction", "Fraction of the contacts bonded (chosen by a hash of the pair)", NULL, dp->bond_fraction, &dp->bond_fraction, NULL));
   PetscCall(PetscOptionsReal("-bond_gap", "Bond every pair closer than this surface gap (m); default 0.02 rmin", NULL, dp->bond_gap_tol, &dp->bond_gap_tol, NULL));
   PetscCall(PetscOptionsInt("-coupler_interval", "DEM steps per coupling interval", NULL, dp->interval, &dp->interval, NULL));
   PetscCall(PetscOptionsInt("-coupler_report", "DEM steps per progress line and output frame", NULL, dp->report_steps, &dp->report_steps, NULL));
@@ -146,6 +148,7 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
 
   PetscCheck(dp->ngrain >= 2, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_grains %" PetscInt_FMT ": need at least 2", dp->ngrain);
   PetscCheck(dp->rmin > 0 && dp->rmax >= dp->rmin, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_rmin %g -dem_rmax %g: need 0 < rmin <= rmax", dp->rmin, dp->rmax);
+  PetscCheck(dp->bond_fraction >= 0 && dp->bond_fraction <= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-bond_fraction %g must be in [0, 1]", dp->bond_fraction);
   PetscCheck(dp->damping >= 0 && dp->damping < 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_damping %g: need 0 <= alpha < 1", dp->damping);
   PetscCheck(dp->sigma_v > 0 && dp->sigma_h > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_sigma_v %g -dem_sigma_h %g: stresses must be positive", dp->sigma_v,
              dp->sigma_h);
@@ -554,7 +557,7 @@ PetscErrorCode DpCouplerPrepare(DpCoupler dp)
   if (dp->bond_par.sigma_t > 0) {
     PetscCall(PetscMalloc1(2 * dp->ngrain, &xy));
     PetscCall(DpCouplerGatherGrains(dp, xy));
-    PetscCall(DpBondsAtContacts(dp->ngrain, xy, dp->radius, dp->bond_gap_tol, dp->bond_lambda, dp->thickness, &dp->nbond, &dp->bond));
+    PetscCall(DpBondsAtContacts(dp->ngrain, xy, dp->radius, dp->bond_gap_tol, dp->bond_fraction, dp->bond_lambda, dp->thickness, &dp->nbond, &dp->bond));
     PetscCall(PetscFree(xy));
     PetscCall(PetscCalloc1(dp->nbond, &dp->bond_auth));
   }

@@ -49,7 +49,7 @@ struct _p_DpCoupler {
   /* bonds */
   const DpBondLaw *bond_law;
   DpBondParams     bond_par;
-  double           bond_lambda, bond_gap_tol;
+  double           bond_lambda, bond_gap_tol, bond_fraction;
   PetscInt         nbond, nbroken;
   DpBond          *bond;
   char            *bond_auth; /* this rank owned grain a of the bond last step */
