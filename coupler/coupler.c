@@ -196,6 +196,11 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(DpSceneFind(dp->scene_name, &dp->scene));
   PetscCall(PetscCalloc(dp->scene->ctx_size ? dp->scene->ctx_size : 1, &dp->scene_ctx));
   if (dp->scene->set_from_options) PetscCall(dp->scene->set_from_options(dp, dp->scene_ctx));
+  {
+    PetscBool help;
+    PetscCall(PetscOptionsHasHelp(NULL, &help));
+    if (help) PetscCall(DpSceneHelpAll(dp));
+  }
   PetscFunctionReturn(0);
 }
 

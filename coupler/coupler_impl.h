@@ -24,6 +24,8 @@ typedef struct {
 
 PetscErrorCode DpSceneFind(const char *name, const DpScene **scene);
 const char    *DpSceneNames(void);
+/* -help: every other scene lists its options too. */
+PetscErrorCode DpSceneHelpAll(DpCoupler dp);
 
 typedef struct {
   PetscLogDouble total, coupler; /* wall seconds: the whole step loop, the coupler's share */

@@ -20,3 +20,16 @@ const char *DpSceneNames(void)
   DpRegistryNames((const void *const *)scenes, sizeof(scenes) / sizeof(scenes[0]), names, sizeof(names));
   return names;
 }
+
+PetscErrorCode DpSceneHelpAll(DpCoupler dp)
+{
+  PetscFunctionBeginUser;
+  for (size_t i = 0; i < sizeof(scenes) / sizeof(scenes[0]); i++) {
+    void *ctx;
+    if (scenes[i] == dp->scene || !scenes[i]->set_from_options) continue;
+    PetscCall(PetscCalloc(scenes[i]->ctx_size ? scenes[i]->ctx_size : 1, &ctx));
+    PetscCall(scenes[i]->set_from_options(dp, ctx));
+    PetscCall(PetscFree(ctx));
+  }
+  PetscFunctionReturn(0);
+}

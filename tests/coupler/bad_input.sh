@@ -29,7 +29,7 @@ expect "drop -porenet_thickness" -porenet_thickness 1e-3
 expect "uniaxial_p_in" -uniaxial_p_in 1e6
 # -help lists the parameters of every part and exits 0
 out=$("$dempore" -help 2>&1)
-for key in -dem_grains -bond_sigma_t -coupler_interval -porenet_viscosity -uniaxial_p_in -dempore_scene; do
+for key in -dem_grains -bond_sigma_t -coupler_interval -porenet_viscosity -uniaxial_p_in -terzaghi_q -gas_rate -porenet_surface_tension -dempore_scene; do
   grep -q -- "$key" <<<"$out" || { echo "FAIL: -help does not list $key"; fail=1; }
 done
 exit $fail
