@@ -9,13 +9,13 @@ static const DpBondLaw *const laws[] = {&DpBondLawLinearBrittle};
 
 PetscErrorCode DpBondLawFind(const char *name, const DpBondLaw **law)
 {
-  return DpRegistryFind((const void *const *)laws, sizeof(laws) / sizeof(laws[0]), "bond law", name, (const void **)law);
+  return PnRegistryFind((const void *const *)laws, sizeof(laws) / sizeof(laws[0]), "bond law", name, (const void **)law);
 }
 
 const char *DpBondLawNames(void)
 {
   static char names[256];
-  DpRegistryNames((const void *const *)laws, sizeof(laws) / sizeof(laws[0]), names, sizeof(names));
+  PnRegistryNames((const void *const *)laws, sizeof(laws) / sizeof(laws[0]), names, sizeof(names));
   return names;
 }
 

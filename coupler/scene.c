@@ -11,13 +11,13 @@ static const DpScene *const scenes[] = {&DpSceneUniaxialFlow, &DpSceneTerzaghi, 
 
 PetscErrorCode DpSceneFind(const char *name, const DpScene **scene)
 {
-  return DpRegistryFind((const void *const *)scenes, sizeof(scenes) / sizeof(scenes[0]), "scene", name, (const void **)scene);
+  return PnRegistryFind((const void *const *)scenes, sizeof(scenes) / sizeof(scenes[0]), "scene", name, (const void **)scene);
 }
 
 const char *DpSceneNames(void)
 {
   static char names[512];
-  DpRegistryNames((const void *const *)scenes, sizeof(scenes) / sizeof(scenes[0]), names, sizeof(names));
+  PnRegistryNames((const void *const *)scenes, sizeof(scenes) / sizeof(scenes[0]), names, sizeof(names));
   return names;
 }
 

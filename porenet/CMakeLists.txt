@@ -1,6 +1,6 @@
 # Disk packs (format, reader, generators), the option check and the HDF5
 # helpers: shared by porenet, pqs and the coupler.
-add_library(pnpack pack.c options_check.c h5util.c)
+add_library(pnpack pack.c options_check.c h5util.c registry.c)
 target_include_directories(pnpack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pnpack PUBLIC PkgConfig::PETSC MPI::MPI_C PkgConfig::GSL PkgConfig::HDF5 m)
 

@@ -1,4 +1,5 @@
 #include "conductance.h"
+#include "registry.h"
 
 extern const PnConductanceModel PnConductanceAperture;
 extern const PnConductanceModel PnConductanceBondGated;
@@ -12,19 +13,12 @@ double PnSlotConductance(const PnConductanceParams *par, double aperture, double
 
 const char *PnConductanceModelNames(void)
 {
-  return "aperture, bond-gated";
+  static char names[256];
+  PnRegistryNames((const void *const *)models, sizeof(models) / sizeof(models[0]), names, sizeof(names));
+  return names;
 }
 
 PetscErrorCode PnConductanceModelFind(const char *name, const PnConductanceModel **model)
 {
-  PetscFunctionBeginUser;
-  for (size_t i = 0; i < sizeof(models) / sizeof(models[0]); i++) {
-    PetscBool match;
-    PetscCall(PetscStrcmp(name, models[i]->name, &match));
-    if (match) {
-      *model = models[i];
-      PetscFunctionReturn(0);
-    }
-  }
-  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown conductance model '%s' (known: %s)", name, PnConductanceModelNames());
+  return PnRegistryFind((const void *const *)models, sizeof(models) / sizeof(models[0]), "conductance model", name, (const void **)model);
 }

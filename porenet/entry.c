@@ -1,4 +1,5 @@
 #include "entry.h"
+#include "registry.h"
 
 extern const PnEntryLaw PnEntryYoungLaplace;
 
@@ -6,19 +7,12 @@ static const PnEntryLaw *const laws[] = {&PnEntryYoungLaplace};
 
 const char *PnEntryLawNames(void)
 {
-  return "young-laplace";
+  static char names[256];
+  PnRegistryNames((const void *const *)laws, sizeof(laws) / sizeof(laws[0]), names, sizeof(names));
+  return names;
 }
 
 PetscErrorCode PnEntryLawFind(const char *name, const PnEntryLaw **law)
 {
-  PetscFunctionBeginUser;
-  for (size_t i = 0; i < sizeof(laws) / sizeof(laws[0]); i++) {
-    PetscBool match;
-    PetscCall(PetscStrcmp(name, laws[i]->name, &match));
-    if (match) {
-      *law = laws[i];
-      PetscFunctionReturn(0);
-    }
-  }
-  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown entry-pressure law '%s' (known: %s)", name, PnEntryLawNames());
+  return PnRegistryFind((const void *const *)laws, sizeof(laws) / sizeof(laws[0]), "entry-pressure law", name, (const void **)law);
 }

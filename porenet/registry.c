@@ -8,7 +8,7 @@ static const char *name_of(const void *entry)
   return *(const char *const *)entry;
 }
 
-void DpRegistryNames(const void *const *table, size_t n, char *buf, size_t len)
+void PnRegistryNames(const void *const *table, size_t n, char *buf, size_t len)
 {
   buf[0] = 0;
   for (size_t i = 0; i < n; i++) {
@@ -17,7 +17,7 @@ void DpRegistryNames(const void *const *table, size_t n, char *buf, size_t len)
   }
 }
 
-PetscErrorCode DpRegistryFind(const void *const *table, size_t n, const char *what, const char *name, const void **entry)
+PetscErrorCode PnRegistryFind(const void *const *table, size_t n, const char *what, const char *name, const void **entry)
 {
   char names[512];
 
@@ -27,6 +27,6 @@ PetscErrorCode DpRegistryFind(const void *const *table, size_t n, const char *wh
       *entry = table[i];
       PetscFunctionReturn(0);
     }
-  DpRegistryNames(table, n, names, sizeof(names));
+  PnRegistryNames(table, n, names, sizeof(names));
   SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown %s '%s' (known: %s)", what, name, names);
 }
