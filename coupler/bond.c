@@ -12,13 +12,6 @@ PetscErrorCode DpBondLawFind(const char *name, const DpBondLaw **law)
   return PnRegistryFind((const void *const *)laws, sizeof(laws) / sizeof(laws[0]), "bond law", name, (const void **)law);
 }
 
-const char *DpBondLawNames(void)
-{
-  static char names[256];
-  PnRegistryNames((const void *const *)laws, sizeof(laws) / sizeof(laws[0]), names, sizeof(names));
-  return names;
-}
-
 void DpBondPack(const DpBond *b, double *buf)
 {
   buf[0] = b->fs;

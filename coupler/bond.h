@@ -60,8 +60,6 @@ typedef struct {
 } DpBondLaw;
 
 PetscErrorCode DpBondLawFind(const char *name, const DpBondLaw **law);
-/* Comma-separated names, for -help. */
-const char    *DpBondLawNames(void);
 
 extern const DpBondLaw DpBondLawLinearBrittle; /* bond_linear_brittle.c */
 

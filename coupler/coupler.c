@@ -600,15 +600,6 @@ PetscErrorCode DpCouplerFlowStart(DpCoupler dp, double p0)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode DpCouplerSetBoundary(DpCoupler dp, PnSide side, PnBCType type, double pressure)
-{
-  PetscFunctionBeginUser;
-  dp->bc_type[side]     = type;
-  dp->bc_pressure[side] = pressure;
-  if (dp->rank == 0 && dp->flow) PetscCall(PnNetworkSetBoundary(dp->net, side, type, pressure));
-  PetscFunctionReturn(0);
-}
-
 double DpCouplerSceneTime(DpCoupler dp)
 {
   return (dp->step - dp->scene_step0) * dp->dt;

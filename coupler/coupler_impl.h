@@ -23,7 +23,6 @@ typedef struct {
 } DpScene;
 
 PetscErrorCode DpSceneFind(const char *name, const DpScene **scene);
-const char    *DpSceneNames(void);
 /* -help: every other scene lists its options too. */
 PetscErrorCode DpSceneHelpAll(DpCoupler dp);
 
@@ -94,8 +93,6 @@ PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n);
 /* Switch the pore network on with the current boundary conditions
  * (dp->bc_type / bc_pressure); pressures start at p0 everywhere. */
 PetscErrorCode DpCouplerFlowStart(DpCoupler dp, double p0);
-/* Change one boundary condition of the running network. */
-PetscErrorCode DpCouplerSetBoundary(DpCoupler dp, PnSide side, PnBCType type, double pressure);
 /* Seconds of simulated time since the scene started. */
 double DpCouplerSceneTime(DpCoupler dp);
 /* Gathered grain positions (x, y per grain, all ranks); valid after a coupling. */

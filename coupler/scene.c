@@ -14,13 +14,6 @@ PetscErrorCode DpSceneFind(const char *name, const DpScene **scene)
   return PnRegistryFind((const void *const *)scenes, sizeof(scenes) / sizeof(scenes[0]), "scene", name, (const void **)scene);
 }
 
-const char *DpSceneNames(void)
-{
-  static char names[512];
-  PnRegistryNames((const void *const *)scenes, sizeof(scenes) / sizeof(scenes[0]), names, sizeof(names));
-  return names;
-}
-
 PetscErrorCode DpSceneHelpAll(DpCoupler dp)
 {
   PetscFunctionBeginUser;
