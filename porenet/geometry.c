@@ -104,12 +104,14 @@ static void exterior_regions(PnNetwork net, double cells_area)
     if (th->q >= 0) continue;
     in = net->hull_in[th->a];
     if (in >= 0 && net->throat[in].q != th->q) {
+      /* The arc starts where the incoming throat's arc ended, so that the
+       * arcs close around the grain whatever the turn (at a notch left by
+       * peeling the two sides can even be opposite); at a box corner the
+       * corner rectangle joins the region. */
       const PnSide s_in = (PnSide)(-1 - net->throat[in].q);
       const double *w_in = side_normal[s_in];
-      if (w_in[0] * w[0] + w_in[1] * w[1] == 0) { /* adjacent sides: the corner rectangle */
-        start = w_in;
-        area += to_side(net, s_in, ga) * da;
-      }
+      start = w_in;
+      if (w_in[0] * w[0] + w_in[1] * w[1] == 0) area += to_side(net, s_in, ga) * da;
     }
     arc_force(ga->r, start, u, &net->exterior_force[4 * t]);
     arc_force(gb->r, back, w, &net->exterior_force[4 * t + 2]);

@@ -71,6 +71,49 @@ static void intact_bond_never_lets_gas_through(void **state)
   OK(PnNetworkDestroy(&net));
 }
 
+/* Touching and overlapping grains never let gas through (w <= 0). */
+static void closed_throats_never_open(void **state)
+{
+  const double r = 1e-4;
+  (void)state;
+  for (int k = 0; k < 2; k++) {
+    PetscInt  gas, t;
+    double    pe;
+    PnNetwork net = two_pores(r, k ? 0.0 : -1e-6, PETSC_FALSE, &gas, &t);
+    OK(PnNetworkGetEntryPressure(net, t, &pe));
+    assert_true(pe == PETSC_MAX_REAL);
+    assert_true(opening_pressure(net, 1e4, 1e7) == 0);
+    OK(PnNetworkDestroy(&net));
+  }
+}
+
+/* The membrane carries normal force only: gas at a uniform pressure, with
+ * the sides held at it, loads no grain (the arcs close around each). */
+static void uniform_gas_loads_no_grain(void **state)
+{
+  PnPack    pack;
+  PnNetwork net;
+  double   *f, worst = 0;
+  (void)state;
+  OK(PnPackRandom(500, 0.5e-4, 1e-4, 0.72, 6, 0.02, &pack));
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
+  OK(PnNetworkSetBox(net, pack.box));
+  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 5e4));
+  OK(PnNetworkSetUp(net));
+  OK(PnNetworkSetGasPressure(net, 5e4));
+  for (PetscInt i = 0; i < net->npore; i++) OK(PnNetworkSetPhase(net, i, PN_GAS));
+  OK(PnNetworkSolveSteady(net));
+  OK(PetscMalloc1(2 * pack.n, &f));
+  OK(PnNetworkComputeForces(net, f));
+  for (PetscInt i = 0; i < pack.n; i++) worst = PetscMax(worst, hypot(f[2 * i], f[2 * i + 1]));
+  print_message("uniform gas pressure: largest net force on a grain %.2g of p h r\n", worst / (5e4 * net->h * 1e-4));
+  assert_true(worst < 1e-12 * 5e4 * net->h * 1e-4);
+  OK(PetscFree(f));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
 /* The reference: one pore at a time, always through the throat of least
  * entry pressure on the gas front whose brine pore has somewhere for its
  * brine to go; the invasion pressure is the running maximum. */
@@ -221,6 +264,8 @@ int main(int argc, char **argv)
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(single_throat_opens_at_entry_pressure),
     cmocka_unit_test(intact_bond_never_lets_gas_through),
+    cmocka_unit_test(closed_throats_never_open),
+    cmocka_unit_test(uniform_gas_loads_no_grain),
     cmocka_unit_test(invasion_percolation_order),
     cmocka_unit_test(invasion_conserves_brine),
   };
