@@ -369,7 +369,12 @@ static PetscErrorCode step(DpCoupler dp, long ntimestep, double **fext)
                "a stress-controlled wall?); the last frame in %s is intact",
                PnSideNames[s], ntimestep, dp->h5path);
   PetscCall(PetscLogEventEnd(DP_EVENT_BONDS, 0, 0, 0, 0));
-  if (dp->flow && advance && (ntimestep - dp->scene_step0) % dp->interval == 0) PetscCall(couple(dp, PETSC_FALSE));
+  if (dp->flow && advance && (ntimestep - dp->scene_step0) % dp->interval == 0) {
+    /* The network (rank 0) gates on every bond's state now, including the
+     * bonds only other ranks hold. */
+    if (dp->size > 1) PetscCall(sync_bonds(dp));
+    PetscCall(couple(dp, PETSC_FALSE));
+  }
   if (dp->flow)
     for (int i = 0; i < at.nlocal; i++) {
       const int g = at.tag[i] - 1;

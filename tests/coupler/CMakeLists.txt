@@ -44,3 +44,7 @@ set_tests_properties(dempore_gas_fracture PROPERTIES TIMEOUT 300)
 # The gas-invasion pattern against the coupling interval (5 and 20 steps).
 add_test(NAME dempore_gas_interval COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gas_interval.sh $<TARGET_FILE:dempore>)
 set_tests_properties(dempore_gas_interval PROPERTIES TIMEOUT 300)
+
+# One and two ranks invade the same pores.
+add_test(NAME dempore_gas_ranks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gas_ranks.sh $<TARGET_FILE:dempore>)
+set_tests_properties(dempore_gas_ranks PROPERTIES TIMEOUT 300)
