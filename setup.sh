@@ -14,7 +14,7 @@ packages=(
   build-essential cmake pkg-config
   petsc-dev libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
   libgsl-dev libqhull-dev libcmocka-dev libpng-dev
-  liggghts libliggghts-dev liggghts-doc g++
+  libliggghts-dev g++
   python3-numpy python3-matplotlib python3-h5py
 )
 

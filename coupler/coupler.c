@@ -95,6 +95,7 @@ PetscErrorCode DpCouplerDestroy(DpCoupler *pdp)
   PetscCall(PetscFree3(dp->radius, dp->pore_force, dp->gather));
   PetscCall(PetscFree(dp->bond));
   PetscCall(PetscFree(dp->bond_auth));
+  PetscCall(PetscFree(dp->bond_intact));
   PetscCall(PetscFree(dp->disk));
   PetscCall(PetscFree(dp));
   *pdp = NULL;
@@ -222,7 +223,11 @@ static PetscErrorCode sync_bonds(DpCoupler dp)
   for (PetscInt k = 0; k < dp->nbond; k++)
     if (dp->bond_auth[k]) DpBondPack(&dp->bond[k], &buf[3 * k]);
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, buf, (int)(3 * dp->nbond), MPI_DOUBLE, MPI_SUM, dp->comm));
-  for (PetscInt k = 0; k < dp->nbond; k++) DpBondUnpack(&buf[3 * k], &dp->bond[k]);
+  dp->nbroken = 0;
+  for (PetscInt k = 0; k < dp->nbond; k++) {
+    DpBondUnpack(&buf[3 * k], &dp->bond[k]);
+    dp->nbroken += dp->bond[k].broken ? 1 : 0;
+  }
   PetscCall(PetscFree(buf));
   PetscFunctionReturn(0);
 }
@@ -262,10 +267,9 @@ static PetscErrorCode step_bonds(DpCoupler dp, const LbAtoms *at, double **fext,
     }
     broken += b->broken ? 1 : 0;
   }
-  /* Ranks not holding a bond may not have seen it break yet; the count is
-   * exact after the next sync and on one rank always. */
-  if (dp->size > 1) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &broken, 1, MPIU_INT, MPI_MAX, dp->comm));
-  dp->nbroken = broken;
+  /* On several ranks a rank may not have seen a bond of another break yet:
+   * the count is taken after each synchronisation instead (sync_bonds). */
+  if (dp->size == 1) dp->nbroken = broken;
   PetscFunctionReturn(0);
 }
 
@@ -293,11 +297,9 @@ static PetscErrorCode network_bonds(DpCoupler dp, PetscBool first)
     PetscCall(PnNetworkSetBonds(dp->net, dp->nbond, pb));
     PetscCall(PetscFree(pb));
   } else {
-    PetscBool *intact;
-    PetscCall(PetscMalloc1(dp->nbond, &intact));
-    for (PetscInt k = 0; k < dp->nbond; k++) intact[k] = dp->bond[k].broken ? PETSC_FALSE : PETSC_TRUE;
-    PetscCall(PnNetworkSetBondStates(dp->net, intact));
-    PetscCall(PetscFree(intact));
+    if (!dp->bond_intact) PetscCall(PetscMalloc1(dp->nbond, &dp->bond_intact));
+    for (PetscInt k = 0; k < dp->nbond; k++) dp->bond_intact[k] = dp->bond[k].broken ? PETSC_FALSE : PETSC_TRUE;
+    PetscCall(PnNetworkSetBondStates(dp->net, dp->bond_intact));
   }
   PetscFunctionReturn(0);
 }
@@ -305,14 +307,11 @@ static PetscErrorCode network_bonds(DpCoupler dp, PetscBool first)
 /* Positions -> network -> pressures -> forces, on rank 0; forces to all. */
 static PetscErrorCode couple(DpCoupler dp, PetscBool first)
 {
-  double *xy;
-
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(DP_EVENT_COUPLE, 0, 0, 0, 0));
-  PetscCall(PetscMalloc1(2 * dp->ngrain, &xy));
-  PetscCall(DpCouplerGatherGrains(dp, xy));
+  lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
   if (dp->rank == 0) {
-    for (PetscInt i = 0; i < dp->ngrain; i++) dp->disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
+    for (PetscInt i = 0; i < dp->ngrain; i++) dp->disk[i] = (PnDisk){.x = dp->gather[3 * i], .y = dp->gather[3 * i + 1], .r = dp->radius[i]};
     PetscCall(PnNetworkSetBox(dp->net, dp->walls.pos));
     if (first) {
       PetscCall(PnNetworkSetDisks(dp->net, dp->ngrain, dp->disk));
@@ -330,7 +329,6 @@ static PetscErrorCode couple(DpCoupler dp, PetscBool first)
     PetscCall(PnNetworkComputeForces(dp->net, dp->pore_force));
   }
   PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
-  PetscCall(PetscFree(xy));
   dp->timers.couplings++;
   PetscCall(PetscLogEventEnd(DP_EVENT_COUPLE, 0, 0, 0, 0));
   PetscFunctionReturn(0);

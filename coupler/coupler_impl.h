@@ -53,7 +53,8 @@ struct _p_DpCoupler {
   double           bond_lambda, bond_gap_tol, bond_fraction;
   PetscInt         nbond, nbroken;
   DpBond          *bond;
-  char            *bond_auth; /* this rank owned grain a of the bond last step */
+  char            *bond_auth;   /* this rank owned grain a of the bond last step */
+  PetscBool       *bond_intact; /* rank 0: the states handed to the network */
 
   /* flow */
   PetscBool  flow;          /* the pore network is on */

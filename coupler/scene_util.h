@@ -8,8 +8,9 @@
  * pore volume excludes the fluid between the hull and the walls (porenet's
  * outer regions are off), so alpha_v < 1 on small samples (0.80 on 200
  * grains). Measured with alpha_v^2 instead, c came out 1.5x too large
- * against the DEM; with alpha_v alpha_s the Skempton coefficient predicted
- * is 1 / alpha_s = 1, and measured 1.0035. */
+ * against the DEM. With alpha_s = 1 the Skempton coefficient predicted for
+ * stiff brine is 1 / alpha_s = 1; cases/terzaghi measures 0.95 at its first
+ * report. */
 #ifndef DP_SCENE_UTIL_H
 #define DP_SCENE_UTIL_H
 #include "coupler_impl.h"
