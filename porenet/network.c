@@ -300,10 +300,10 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
   PetscCall(PnNetworkSetFluid(net, mu, Kf));
   PetscCall(PetscOptionsString("-porenet_conductance", "Throat conductance model: aperture, bond-gated", NULL, model, model, sizeof(model), NULL));
   PetscCall(PnNetworkSetConductanceModel(net, model));
-  PetscCall(PetscOptionsReal("-porenet_residual_aperture", "aperture model: virtual aperture of touching disks, a_res = beta * r_harmonic (beta)", NULL,
+  PetscCall(PetscOptionsReal("-porenet_residual_aperture", "aperture conductance and young-laplace-virtual entry: virtual aperture of touching disks, a_res = beta * r_harmonic (beta)", NULL,
                              net->cpar.residual_factor, &net->cpar.residual_factor, NULL));
   PetscCheck(net->cpar.residual_factor >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_residual_aperture must be >= 0");
-  PetscCall(PetscOptionsReal("-porenet_min_gap", "bond-gated model: smallest gap w_min (m) of an open throat", NULL, net->cpar.min_gap, &net->cpar.min_gap,
+  PetscCall(PetscOptionsReal("-porenet_min_gap", "bond-gated conductance and young-laplace entry: smallest gap w_min (m) of an open throat", NULL, net->cpar.min_gap, &net->cpar.min_gap,
                              NULL));
   PetscCall(PetscOptionsRealArray("-porenet_box", "Domain xmin,xmax,ymin,ymax (m); default the pack's box", NULL, box, &nbox, &set));
   if (set) {
@@ -325,7 +325,7 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
     double    theta = net->cap.contact_angle * 180 / PETSC_PI;
     PetscCall(PetscOptionsReal("-porenet_surface_tension", "Two fluids: gas/brine surface tension gamma (N/m)", NULL, net->cap.surface_tension, &net->cap.surface_tension, NULL));
     PetscCall(PetscOptionsReal("-porenet_contact_angle", "Two fluids: contact angle through the brine (degrees)", NULL, theta, &theta, NULL));
-    PetscCall(PetscOptionsString("-porenet_entry_law", "Two fluids: capillary entry-pressure law (young-laplace)", NULL, law, law, sizeof(law), &set));
+    PetscCall(PetscOptionsString("-porenet_entry_law", "Two fluids: capillary entry-pressure law", PnEntryLawNames(), law, law, sizeof(law), &set));
     if (set) PetscCall(PnEntryLawFind(law, &net->entry_law));
     PetscCall(PnNetworkSetCapillary(net, net->cap.surface_tension, theta * PETSC_PI / 180));
   }

@@ -117,7 +117,9 @@ PetscErrorCode PnNetworkSetGasPressure(PnNetwork net, double p_gas);
  * -porenet_contact_angle in degrees, -porenet_entry_law). */
 PetscErrorCode PnNetworkSetCapillary(PnNetwork net, double surface_tension, double contact_angle);
 /* Entry pressure of throat t (Pa): PETSC_MAX_REAL where gas cannot enter
- * (an intact bond, or a gap below w_min). */
+ * (an intact bond, or a throat the law closes: for young-laplace a gap
+ * below w_min or touching grains; young-laplace-virtual opens those at the
+ * virtual aperture beta r_harmonic). */
 PetscErrorCode PnNetworkGetEntryPressure(PnNetwork net, PetscInt t, double *p_entry);
 /* One burst of invasion: invasion percolation at the present gas and brine
  * pressures, always through the easiest membrane throat with p_gas -

@@ -49,10 +49,10 @@ PetscErrorCode PnNetworkGetEntryPressure(PnNetwork net, PetscInt t, double *p_en
   PetscFunctionBeginUser;
   PetscCheck(t >= 0 && t < net->nthroat, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "throat %" PetscInt_FMT " is not in [0, %" PetscInt_FMT ")", t, net->nthroat);
   PnNetworkThroatGeometry(net, t, &g);
-  /* The membrane passes only where the cement is gone (or never was) and
-   * the throat is open (DESIGN 5). */
-  if ((g.bonded && g.intact) || g.gap < net->cpar.min_gap) *p_entry = PETSC_MAX_REAL;
-  else *p_entry = net->entry_law->entry_pressure(&net->cap, &g);
+  /* The membrane passes only where the cement is gone (or never was)
+   * (DESIGN 5); how wide the throat is, is the law's. */
+  if (g.bonded && g.intact) *p_entry = PETSC_MAX_REAL;
+  else *p_entry = net->entry_law->entry_pressure(&net->cap, &net->cpar, &g);
   PetscFunctionReturn(0);
 }
 

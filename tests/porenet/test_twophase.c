@@ -87,6 +87,35 @@ static void closed_throats_never_open(void **state)
   }
 }
 
+/* young-laplace-virtual: touching or overlapping unbonded grains let gas
+ * through at their virtual aperture beta r_harmonic (they are connected out
+ * of plane), a wider gap at its own width; an intact bond still seals. */
+static void virtual_aperture_opens_touching_grains(void **state)
+{
+  const double r = 1e-4, beta = 0.1;
+  (void)state;
+  for (int k = 0; k < 4; k++) {
+    const double gap    = k == 0 ? -1e-6 : k == 1 ? 0 : 2e-5;
+    const double p_e    = 2 * gamma_gb / PetscMax(gap, beta * r);
+    PetscBool    broken = PETSC_FALSE;
+    PetscInt     gas, t;
+    double       pe, pg;
+    PnNetwork    net = two_pores(r, gap, k == 3, &gas, &t);
+    OK(PnEntryLawFind("young-laplace-virtual", &net->entry_law));
+    net->cpar.residual_factor = beta;
+    if (k == 3) {
+      assert_true(opening_pressure(net, p_e, 1e3 * p_e) == 0);
+      OK(PnNetworkSetBondStates(net, &broken));
+    }
+    OK(PnNetworkGetEntryPressure(net, t, &pe));
+    assert_true(fabs(pe / p_e - 1) < 1e-12);
+    pg = opening_pressure(net, p_e, 2 * p_e);
+    print_message("virtual aperture, gap %g m%s: opened at p_gas %.6g Pa, 2 gamma / max(w, beta r) = %.6g Pa (%.2e)\n", gap, k == 3 ? ", bond broken" : "", pg, p_e, pg / p_e - 1);
+    assert_true(pg >= p_e && pg / p_e - 1 < 1e-4 + 1e-12);
+    OK(PnNetworkDestroy(&net));
+  }
+}
+
 /* The membrane carries normal force only: gas at a uniform pressure, with
  * the sides held at it, loads no grain (the arcs close around each). */
 static void uniform_gas_loads_no_grain(void **state)
@@ -154,10 +183,13 @@ static PetscInt reference_ip(PnNetwork net, PetscInt injector, const double *pe,
   return count;
 }
 
+/* Both laws: the slot law (contacts closed) and the virtual one (every
+ * unbonded throat open, the networks fully connected). */
 static void invasion_percolation_order(void **state)
 {
   (void)state;
-  for (unsigned long seed = 1; seed <= 3; seed++) {
+  for (unsigned long seed = 1; seed <= 4; seed++) {
+    const char *law = seed <= 3 ? "young-laplace" : "young-laplace-virtual";
     PnPack    pack;
     PnNetwork net;
     double   *pe, *p_ref, *p_at, *levels, worst = 0;
@@ -168,6 +200,7 @@ static void invasion_percolation_order(void **state)
     OK(PnNetworkSetDisks(net, pack.n, pack.disk));
     OK(PnNetworkSetBox(net, pack.box));
     for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
+    OK(PnEntryLawFind(law, &net->entry_law));
     OK(PnNetworkSetUp(net));
     for (PetscInt i = 0; i < net->npore; i++) {
       const double dx = net->pore_node[2 * i] - 0.5 * (pack.box[0] + pack.box[1]), dy = net->pore_node[2 * i + 1] - 0.5 * (pack.box[2] + pack.box[3]);
@@ -201,7 +234,7 @@ static void invasion_percolation_order(void **state)
         worst = PetscMax(worst, fabs(p_at[i] / p_ref[i] - 1));
       }
     }
-    print_message("seed %lu: %" PetscInt_FMT " pores, %" PetscInt_FMT " invaded by both, %" PetscInt_FMT " trapped; invasion pressures equal to %.1e\n", seed, net->npore, nref,
+    print_message("%s, seed %lu: %" PetscInt_FMT " pores, %" PetscInt_FMT " invaded by both, %" PetscInt_FMT " trapped; invasion pressures equal to %.1e\n", law, seed, net->npore, nref,
                   net->npore - 1 - nref, worst);
     assert_int_equal(nref, nnet);
     assert_true(worst < 1e-12);
@@ -265,6 +298,7 @@ int main(int argc, char **argv)
     cmocka_unit_test(single_throat_opens_at_entry_pressure),
     cmocka_unit_test(intact_bond_never_lets_gas_through),
     cmocka_unit_test(closed_throats_never_open),
+    cmocka_unit_test(virtual_aperture_opens_touching_grains),
     cmocka_unit_test(uniform_gas_loads_no_grain),
     cmocka_unit_test(invasion_percolation_order),
     cmocka_unit_test(invasion_conserves_brine),
