@@ -49,6 +49,14 @@ PetscErrorCode DpCouplerCreate(MPI_Comm comm, DpCoupler *out)
   dp->phi0           = 0.75;
   dp->aspect         = 2;
   dp->density        = 2650;
+  /* Quasi-static DEM: the grains' inertial time must stay short against
+   * the loading (inertial number << 1) and the explicit coupling to stiff
+   * brine stable; at the physical mass (1) the gas-injection case blew a
+   * grain through a wall at 170 m/s. 1000 is what earlier versions used
+   * unknowingly for 1 mm thickness (LIGGGHTS took rho as mass per area),
+   * now the same for every grain size, so the mechanics stay
+   * scale-invariant. */
+  dp->mass_scaling   = 1000;
   dp->youngs         = 1e9;
   dp->poisson        = 0.3;
   dp->restitution    = 0.3;
@@ -119,6 +127,8 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(PetscOptionsReal("-dem_phi0", "Packing fraction of the generated pack before compaction", NULL, dp->phi0, &dp->phi0, NULL));
   PetscCall(PetscOptionsReal("-dem_aspect", "Sample height / width", NULL, dp->aspect, &dp->aspect, NULL));
   PetscCall(PetscOptionsReal("-dem_density", "Grain density (kg/m^3)", NULL, dp->density, &dp->density, NULL));
+  PetscCall(PetscOptionsReal("-dem_mass_scaling", "Grains (and walls) are this many times heavier than cylinders of the thickness h: quasi-static mass scaling; 1 is the physical mass",
+                             NULL, dp->mass_scaling, &dp->mass_scaling, NULL));
   PetscCall(PetscOptionsReal("-dem_youngs", "Hertz contact: grain Young's modulus (Pa)", NULL, dp->youngs, &dp->youngs, NULL));
   PetscCall(PetscOptionsReal("-dem_poisson", "Hertz contact: Poisson ratio", NULL, dp->poisson, &dp->poisson, NULL));
   PetscCall(PetscOptionsReal("-dem_restitution", "Contact coefficient of restitution", NULL, dp->restitution, &dp->restitution, NULL));
@@ -155,7 +165,7 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
              dp->sigma_h);
   PetscCheck(dp->interval >= 1 && dp->report_steps >= 1 && dp->scene_steps >= 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE,
              "-coupler_interval, -coupler_report must be >= 1 and -coupler_steps >= 0");
-  PetscCheck(dp->youngs > 0 && dp->density > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_youngs and -dem_density must be positive");
+  PetscCheck(dp->youngs > 0 && dp->density > 0 && dp->mass_scaling >= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_youngs and -dem_density must be positive, -dem_mass_scaling at least 1");
   {
     const double rmean = 0.5 * (dp->rmin + dp->rmax), G = dp->youngs / (2 * (1 + dp->poisson));
     if (dp->thickness <= 0) dp->thickness = 2 * rmean;
@@ -166,7 +176,7 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
     /* The step resolves the Hertz contacts (a fifth of the Rayleigh time) and
      * the stiffest bond on the lightest grain (60 steps per period). */
     if (dp->dt <= 0) {
-      const double m_min = dp->density * 4.0 / 3.0 * M_PI * pow(dp->rmin, 3), k_bond = dp->bond_par.kn * 2 * dp->bond_lambda * dp->rmax * dp->thickness;
+      const double m_min = DpGrainMass(dp, dp->rmin) / dp->mass_scaling, k_bond = dp->bond_par.kn * 2 * dp->bond_lambda * dp->rmax * dp->thickness;
       dp->dt = 0.2 * M_PI * dp->rmin * sqrt(dp->density / G) / (0.1631 * dp->poisson + 0.8766);
       if (dp->bond_par.sigma_t > 0) dp->dt = PetscMin(dp->dt, 0.1 * sqrt(m_min / k_bond));
     }
@@ -447,7 +457,12 @@ static PetscErrorCode write_data_file(DpCoupler dp, const PnPack *pack, const ch
   fprintf(fp, "dempore grains (SI units)\n\n%" PetscInt_FMT " atoms\n1 atom types\n\n", pack->n);
   fprintf(fp, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n", dp->dem_box[0], dp->dem_box[1], dp->dem_box[2], dp->dem_box[3], -dp->rmax,
           dp->rmax);
-  for (PetscInt i = 0; i < pack->n; i++) fprintf(fp, "%" PetscInt_FMT " 1 %.17g %.17g %.17g %.17g 0\n", i + 1, 2 * pack->disk[i].r, dp->density, pack->disk[i].x, pack->disk[i].y);
+  /* LIGGGHTS in 2D reads the density column as mass per area (measured:
+   * rmass = pi r^2 times the column, not the sphere's 4/3 pi r^3 rho), so
+   * the column is S rho h: the disks are cylinders of the thickness h the
+   * pore network and the walls use, mass-scaled by S. */
+  for (PetscInt i = 0; i < pack->n; i++)
+    fprintf(fp, "%" PetscInt_FMT " 1 %.17g %.17g %.17g %.17g 0\n", i + 1, 2 * pack->disk[i].r, dp->mass_scaling * dp->density * dp->thickness, pack->disk[i].x, pack->disk[i].y);
   PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "error writing %s", path);
   PetscFunctionReturn(0);
 }
@@ -546,7 +561,7 @@ PetscErrorCode DpCouplerPrepare(DpCoupler dp)
     const double rmean = 0.5 * (dp->rmin + dp->rmax);
     dp->walls.control[s] = DP_WALL_STRESS;
     dp->walls.target[s]  = s < 2 ? dp->sigma_h : dp->sigma_v;
-    dp->walls.mass[s]    = dp->density * 4.0 / 3.0 * M_PI * pow(rmean, 3) * DpWallsLength(&dp->walls, (PnSide)s) / (2 * rmean);
+    dp->walls.mass[s]    = DpGrainMass(dp, rmean) * DpWallsLength(&dp->walls, (PnSide)s) / (2 * rmean);
   }
   /* Done when the stresses are on target and the pack has stopped creeping
    * (the servo holds the stresses while grains still rearrange). */

@@ -1,6 +1,7 @@
 /* Inside the coupler: the object, and the interface every scene implements. */
 #ifndef DP_COUPLER_IMPL_H
 #define DP_COUPLER_IMPL_H
+#include <math.h>
 #include <petsctime.h>
 
 #include "bond.h"
@@ -38,7 +39,7 @@ struct _p_DpCoupler {
 
   /* sample */
   PetscInt  ngrain, seed;
-  double    rmin, rmax, phi0, aspect, density, youngs, poisson, restitution, friction;
+  double    rmin, rmax, phi0, aspect, density, mass_scaling, youngs, poisson, restitution, friction;
   double    dt, skin, damping, thickness, sigma_v, sigma_h, wall_stiffness;
   double    prep_tol;
   PetscInt  prep_max_steps, settle_steps;
@@ -94,6 +95,12 @@ PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n);
 /* Switch the pore network on with the current boundary conditions
  * (dp->bc_type / bc_pressure); pressures start at p0 everywhere. */
 PetscErrorCode DpCouplerFlowStart(DpCoupler dp, double p0);
+/* Mass of a grain of radius r in the DEM: a cylinder of the thickness h,
+ * times the mass scaling (kg). */
+static inline double DpGrainMass(DpCoupler dp, double r)
+{
+  return dp->mass_scaling * dp->density * M_PI * r * r * dp->thickness;
+}
 /* Seconds of simulated time since the scene started. */
 double DpCouplerSceneTime(DpCoupler dp);
 /* Gathered grain positions (x, y per grain, all ranks); valid after a coupling. */

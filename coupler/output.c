@@ -149,8 +149,8 @@ PetscErrorCode DpOutputFrame(DpCoupler dp)
       unsigned char *gas;
       PetscCall(PnNetworkGetPhases(dp->net, &phase));
       PetscCall(PetscMalloc1(npore + 1, &gas));
-      for (PetscInt i = 0; i < npore; i++) gas[i] = phase[i] == PN_GAS;
-      PetscCall(PnH5WriteDataset(g, "pore_gas", H5T_NATIVE_UCHAR, 1, dims, gas, "1 gas, 0 brine"));
+      for (PetscInt i = 0; i < npore; i++) gas[i] = (unsigned char)phase[i];
+      PetscCall(PnH5WriteDataset(g, "pore_gas", H5T_NATIVE_UCHAR, 1, dims, gas, "0 brine, 1 gas, 2 filling (the membrane entering)"));
       PetscCall(PetscFree(gas));
     }
   }

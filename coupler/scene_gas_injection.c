@@ -5,11 +5,18 @@
  * one ideal gas at p_g (isothermal), fed at a constant standard volumetric
  * rate (-gas_rate, at -gas_reference_pressure), or held at -gas_pressure.
  * Every coupling interval, after the network follows the grains and the
- * bonds, the gas invades in bursts (porenet's invasion percolation at the
- * present pressures) with p_g updated between bursts, up to -gas_bursts;
- * then the brine is solved and both pressures load the grains. The run ends
+ * bonds, the membrane enters the front pores the gas pressure overcomes
+ * (one porenet burst); the brine solve then moves the brine that leaves
+ * the pores being filled, so the gas advances no faster than the brine
+ * drains, and p_g follows the gas volume; both pressures load the grains. The run ends
  * when the gas reaches the drained top (breakthrough) or after
- * -coupler_steps. */
+ * -coupler_steps.
+ *
+ * Mode of invasion, measured at the end: broken bonds per invaded pore,
+ * mean grain displacement over the mean diameter, and the fraction of the
+ * throats inside the gas region that a broken bond opened (fracturing)
+ * rather than ones never bonded, entered at the aperture they had
+ * (capillary invasion). */
 #include <math.h>
 #include <string.h>
 
@@ -18,9 +25,10 @@
 typedef struct {
   PetscBool rate_mode;
   double    rate, p_ref, p_hold, at[2];
-  PetscInt  burst_cap;
   double    amount; /* isothermal gas amount as p V (Pa m^3) */
-  PetscInt  bursts, capped, injector;
+  PetscInt  entered, injector;
+  PetscInt  broken0; /* bonds broken before the gas */
+  double   *xy0;     /* grain centres when the gas started */
   PetscBool breakthrough;
   FILE     *series;
 } GasInjection;
@@ -37,41 +45,49 @@ static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
   s->p_hold    = 2 * dp->sigma_v;
   s->at[0]     = 0.5;
   s->at[1]     = 0.1;
-  s->burst_cap = 20;
   PetscOptionsBegin(dp->comm, NULL, "Scene gas-injection", NULL);
   PetscCall(PetscOptionsString("-gas_mode", "Gas control: rate (ideal gas fed at -gas_rate) or pressure (held at -gas_pressure)", NULL, mode, mode, sizeof(mode), NULL));
   PetscCall(PetscOptionsReal("-gas_rate", "Injection rate, standard volume per second at -gas_reference_pressure (m^3/s)", NULL, s->rate, &s->rate, NULL));
   PetscCall(PetscOptionsReal("-gas_reference_pressure", "Pressure of the standard volume (Pa)", NULL, s->p_ref, &s->p_ref, NULL));
   PetscCall(PetscOptionsReal("-gas_pressure", "Pressure mode: the gas pressure (Pa); default 2 sigma_v", NULL, s->p_hold, &s->p_hold, NULL));
   PetscCall(PetscOptionsRealArray("-gas_injector", "Injector position as fractions of the sample's width and height", NULL, s->at, &two, NULL));
-  PetscCall(PetscOptionsInt("-gas_bursts", "Most invasion bursts per coupling interval", NULL, s->burst_cap, &s->burst_cap, NULL));
   PetscOptionsEnd();
   PetscCheck(!strcmp(mode, "rate") || !strcmp(mode, "pressure"), dp->comm, PETSC_ERR_ARG_WRONG, "-gas_mode %s: expected rate or pressure", mode);
   s->rate_mode = !strcmp(mode, "rate") ? PETSC_TRUE : PETSC_FALSE;
-  PetscCheck(s->rate > 0 && s->p_ref > 0 && s->burst_cap >= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_rate, -gas_reference_pressure and -gas_bursts must be positive");
+  PetscCheck(s->rate > 0 && s->p_ref > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_rate and -gas_reference_pressure must be positive");
   PetscCheck(s->at[0] >= 0 && s->at[0] <= 1 && s->at[1] >= 0 && s->at[1] <= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_injector %g,%g: fractions in [0, 1]", s->at[0], s->at[1]);
   PetscFunctionReturn(0);
-}
-
-/* Volume of the gas pores (m^3). */
-static double gas_volume(DpCoupler dp)
-{
-  const PnPhase *phase;
-  const double  *vol;
-  PetscInt       npore;
-  double         V = 0;
-  PnNetworkGetSizes(dp->net, &npore, NULL);
-  PnNetworkGetPhases(dp->net, &phase);
-  PnNetworkGetPoreVolumes(dp->net, &vol);
-  for (PetscInt i = 0; i < npore; i++)
-    if (phase[i] == PN_GAS) V += vol[i];
-  return V;
 }
 
 static PetscErrorCode set_gas_pressure(DpCoupler dp, GasInjection *s)
 {
   PetscFunctionBeginUser;
-  PetscCall(PnNetworkSetGasPressure(dp->net, s->rate_mode ? s->amount / gas_volume(dp) : s->p_hold));
+  if (s->rate_mode) PetscCall(PnNetworkSetGasAmount(dp->net, s->amount));
+  else PetscCall(PnNetworkSetGasPressure(dp->net, s->p_hold));
+  PetscFunctionReturn(0);
+}
+
+/* Throats inside the gas region that the gas can pass, by how they
+ * opened: a broken bond (fracturing) or never bonded (entered at the
+ * aperture they had, capillary invasion). */
+static PetscErrorCode count_gas_throats(DpCoupler dp, PetscInt *broken, PetscInt *unbonded)
+{
+  const PnPhase *phase;
+  PetscInt       nthroat;
+
+  PetscFunctionBeginUser;
+  *broken = *unbonded = 0;
+  PetscCall(PnNetworkGetPhases(dp->net, &phase));
+  PetscCall(PnNetworkGetSizes(dp->net, NULL, &nthroat));
+  for (PetscInt t = 0; t < nthroat; t++) {
+    PetscInt  p, q;
+    PetscBool bonded, intact;
+    PetscCall(PnNetworkGetThroatPores(dp->net, t, &p, &q));
+    if (q < 0 || phase[p] != PN_GAS || phase[q] != PN_GAS) continue;
+    PetscCall(PnNetworkGetThroatBond(dp->net, t, &bonded, &intact));
+    if (!bonded) (*unbonded)++;
+    else if (!intact) (*broken)++;
+  }
   PetscFunctionReturn(0);
 }
 
@@ -102,23 +118,25 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
     PetscCall(PnNetworkSetPhase(dp->net, s->injector, PN_GAS));
     s->amount = 0; /* the injector starts at the brine's pressure, 0 */
     PetscCall(set_gas_pressure(dp, s));
+    s->broken0 = dp->nbroken;
+    PetscCall(PetscMalloc1(2 * dp->ngrain, &s->xy0));
+    for (PetscInt i = 0; i < dp->ngrain; i++) s->xy0[2 * i] = dp->disk[i].x, s->xy0[2 * i + 1] = dp->disk[i].y;
     PetscCall(PetscSNPrintf(path, sizeof(path), "%s/gas_series.csv", dp->outdir));
     s->series = fopen(path, "w");
     PetscCheck(s->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
-    fprintf(s->series, "t,p_gas,gas_pores,gas_volume,broken_bonds,bursts\n");
+    fprintf(s->series, "t,p_gas,gas_pores,filling_pores,gas_volume,broken_bonds,entered\n");
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "gas-injection: injector pore %" PetscInt_FMT " at (%.4g, %.4g) mm; %s\n", s->injector, 1e3 * node[2 * s->injector],
                           1e3 * node[2 * s->injector + 1], s->rate_mode ? "constant rate" : "constant pressure"));
   }
   PetscFunctionReturn(0);
 }
 
-/* Bursts: invade at the present pressures, let p_g follow the new gas
- * volume, again, until nothing moves or the cap. Breakthrough when a gas
- * pore reaches the drained top. */
+/* The burst of this interval; breakthrough when a gas pore reaches the
+ * drained top. */
 static PetscErrorCode before_solve(DpCoupler dp, void *ctx)
 {
   GasInjection *s = (GasInjection *)ctx;
-  PetscInt      k, n = 1;
+  PetscInt      n;
 
   PetscFunctionBeginUser;
   /* the injector moves with its grains; keep it gas after rebuilds */
@@ -138,12 +156,8 @@ static PetscErrorCode before_solve(DpCoupler dp, void *ctx)
   }
   s->amount += s->p_ref * s->rate * dp->interval * dp->dt;
   PetscCall(set_gas_pressure(dp, s));
-  for (k = 0; k < s->burst_cap && n; k++) {
-    PetscCall(PnNetworkInvade(dp->net, &n));
-    if (n) PetscCall(set_gas_pressure(dp, s));
-    s->bursts += n ? 1 : 0;
-  }
-  if (n) s->capped++;
+  PetscCall(PnNetworkInvade(dp->net, PETSC_MAX_INT, &n));
+  s->entered += n;
   if (!s->breakthrough) PetscCall(PnNetworkGasAtSide(dp->net, PN_SIDE_YMAX, &s->breakthrough));
   if (s->breakthrough) dp->stop = PETSC_TRUE;
   PetscFunctionReturn(0);
@@ -157,15 +171,17 @@ static PetscErrorCode report(DpCoupler dp, void *ctx)
   if (dp->rank == 0) {
     const PnPhase *phase;
     const double  *p;
-    PetscInt       npore, ngas = 0;
+    PetscInt       npore, ngas = 0, nfill = 0;
+    double         V;
+    PetscCall(PnNetworkGetGasVolume(dp->net, &V));
     PetscCall(PnNetworkGetPhases(dp->net, &phase));
     PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
     PetscCall(PnNetworkGetPressures(dp->net, &p));
-    for (PetscInt i = 0; i < npore; i++) ngas += phase[i] == PN_GAS;
-    fprintf(s->series, "%.9g,%.9g,%" PetscInt_FMT ",%.9g,%" PetscInt_FMT ",%" PetscInt_FMT "\n", DpCouplerSceneTime(dp), p[s->injector], ngas, gas_volume(dp), dp->nbroken, s->bursts);
+    for (PetscInt i = 0; i < npore; i++) ngas += phase[i] == PN_GAS, nfill += phase[i] == PN_FILLING;
+    fprintf(s->series, "%.9g,%.9g,%" PetscInt_FMT ",%" PetscInt_FMT ",%.9g,%" PetscInt_FMT ",%" PetscInt_FMT "\n", DpCouplerSceneTime(dp), p[s->injector], ngas, nfill, V, dp->nbroken, s->entered);
     fflush(s->series);
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "  gas: p_g %.5g Pa, %" PetscInt_FMT " gas pores, %" PetscInt_FMT " bursts (%" PetscInt_FMT " intervals at the cap)%s\n", p[s->injector], ngas, s->bursts,
-                          s->capped, s->breakthrough ? ", BREAKTHROUGH at the drained top" : ""));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "  gas: p_g %.5g Pa, %" PetscInt_FMT " gas pores, %" PetscInt_FMT " filling, %" PetscInt_FMT " entered%s\n", p[s->injector], ngas, nfill, s->entered,
+                          s->breakthrough ? ", BREAKTHROUGH at the drained top" : ""));
   }
   PetscFunctionReturn(0);
 }
@@ -216,8 +232,8 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
   if (dp->rank == 0) {
     const PnPhase *phase;
     const double  *node;
-    PetscInt       npore, n = 0, branches = 0;
-    double         mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0, l1, l2, angle;
+    PetscInt       npore, n = 0, branches = 0, broken = dp->nbroken - s->broken0, through_broken, through_unbonded;
+    double         mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0, l1, l2, angle, moved = 0;
     PetscCall(PnNetworkGetPhases(dp->net, &phase));
     PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
     PetscCall(PnNetworkGetPoreNodes(dp->net, &node));
@@ -234,10 +250,17 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
     l2    = 0.5 * (sxx + syy) - sqrt(0.25 * PetscSqr(sxx - syy) + sxy * sxy);
     angle = 90 - fabs(atan2(2 * sxy, sxx - syy) * 0.5 * 180 / M_PI); /* of the major axis from vertical */
     PetscCall(count_branches(dp, s, 3 * (dp->rmin + dp->rmax), &branches));
+    PetscCall(count_gas_throats(dp, &through_broken, &through_unbonded));
+    for (PetscInt i = 0; i < dp->ngrain; i++) moved += hypot(dp->disk[i].x - s->xy0[2 * i], dp->disk[i].y - s->xy0[2 * i + 1]);
+    moved /= dp->ngrain * (dp->rmin + dp->rmax);
     fclose(s->series);
     s->series = NULL;
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "axis_angle_deg=%.4g aspect_ratio=%.4g branches=%" PetscInt_FMT " broken_bonds=%" PetscInt_FMT " invaded_pores=%" PetscInt_FMT " breakthrough=%d bursts=%" PetscInt_FMT "\n",
-                          angle, l2 > 0 ? sqrt(l1 / l2) : INFINITY, branches, dp->nbroken, n - 1, s->breakthrough ? 1 : 0, s->bursts));
+    PetscCall(PetscFree(s->xy0));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                          "axis_angle_deg=%.4g aspect_ratio=%.4g branches=%" PetscInt_FMT " broken_bonds=%" PetscInt_FMT " invaded_pores=%" PetscInt_FMT
+                          " breakthrough=%d entered=%" PetscInt_FMT " bonds_per_pore=%.4g displacement_over_d=%.4g bond_opened_fraction=%.4g\n",
+                          angle, l2 > 0 ? sqrt(l1 / l2) : INFINITY, branches, broken, n - 1, s->breakthrough ? 1 : 0, s->entered, n > 1 ? (double)broken / (n - 1) : 0.0, moved,
+                          through_broken + through_unbonded ? (double)through_broken / (through_broken + through_unbonded) : 0.0));
   }
   PetscFunctionReturn(0);
 }

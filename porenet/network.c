@@ -42,6 +42,7 @@ PetscErrorCode PnNetworkCreate(PnNetwork *net)
   n->hull_max_gap         = 1.0;
   n->outer_regions        = PETSC_FALSE;
   n->cap                  = (PnCapillaryParams){.surface_tension = 0.072, .contact_angle = 0};
+  n->gas_amount           = -1;
   PetscCall(PnEntryLawFind("young-laplace", &n->entry_law));
   n->pc_reuse_max         = 10;
   n->true_residual_check  = PETSC_TRUE;
@@ -92,6 +93,7 @@ PetscErrorCode PnNetworkDestroy(PnNetwork *net)
   PetscCall(PnNetworkFreeTopology(*net));
   PetscCall(PetscFree((*net)->pressure));
   PetscCall(PetscFree((*net)->phase));
+  PetscCall(PetscFree2((*net)->fill_volume, (*net)->fill_capillary));
   PetscCall(PetscFree((*net)->pore_origin));
   PetscCall(PetscFree((*net)->volume_prev));
   PetscCall(PetscFree((*net)->grain));
@@ -507,6 +509,7 @@ PetscErrorCode PnNetworkSetUp(PnNetwork net)
   PetscCall(build_topology(net));
   PetscCall(PetscCalloc1(net->npore + 1, &net->pressure));
   PetscCall(PetscCalloc1(net->npore + 1, &net->phase)); /* all brine */
+  PetscCall(PetscCalloc2(net->npore + 1, &net->fill_volume, net->npore + 1, &net->fill_capillary));
   PetscCall(PetscMalloc1(net->npore + 1, &net->volume_prev));
   PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
   net->have_volume_prev = PETSC_TRUE;
@@ -562,7 +565,7 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
                                   const double *old_v, PnUpdateInfo *info)
 {
   PoreKey  *old_keys;
-  double   *grain_p, *grain_w, *grain_gas, *p, *v;
+  double   *grain_p, *grain_w, *grain_gas, *p, *v, *fill_v, *fill_e;
   PnPhase  *phase, *old_phase = net->phase;
   PetscBool *used;
 
@@ -573,6 +576,7 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
   PetscCall(PetscCalloc1(old_npore + 1, &used));
   PetscCall(PetscMalloc1(net->npore + 1, &p));
   PetscCall(PetscMalloc1(net->npore + 1, &v));
+  PetscCall(PetscCalloc2(net->npore + 1, &fill_v, net->npore + 1, &fill_e));
   for (PetscInt q = 0; q < old_npore; q++) {
     pore_key(old_ptr, old_grain, q, &old_keys[q]);
     for (PetscInt k = old_ptr[q]; k < old_ptr[q + 1]; k++) {
@@ -594,6 +598,8 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
       p[i]            = old_p[hit->pore];
       v[i]            = old_v[hit->pore];
       phase[i]        = old_phase[hit->pore];
+      fill_v[i]       = net->fill_volume[hit->pore];
+      fill_e[i]       = net->fill_capillary[hit->pore];
       used[hit->pore] = PETSC_TRUE;
       net->pore_origin[i] = hit->pore;
       info->pores_kept++;
@@ -607,7 +613,8 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
           w += 1;
         }
       }
-      /* a new pore is gas where most of the old pores around its grains were */
+      /* a new pore is gas where most of the old pores around its grains
+       * were (a filling pore that is remeshed starts again as brine) */
       phase[i] = w > 0 && gas > 0.5 * w ? PN_GAS : PN_BRINE;
       p[i]     = phase[i] == PN_GAS ? net->gas_pressure : w > 0 ? sum / w : 0;
       v[i] = net->pore_volume[i]; /* set below from the gone pores */
@@ -636,9 +643,12 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
   PetscCall(PetscFree(net->pressure));
   PetscCall(PetscFree(net->volume_prev));
   PetscCall(PetscFree(net->phase));
+  PetscCall(PetscFree2(net->fill_volume, net->fill_capillary));
   net->pressure    = p;
   net->volume_prev = v;
   net->phase       = phase;
+  net->fill_volume = fill_v;
+  net->fill_capillary  = fill_e;
   PetscCall(PetscFree(old_keys));
   PetscCall(PetscFree3(grain_p, grain_w, grain_gas));
   PetscCall(PetscFree(used));

@@ -23,7 +23,11 @@ typedef struct _p_PnNetwork *PnNetwork;
 
 typedef enum { PN_SIDE_XMIN, PN_SIDE_XMAX, PN_SIDE_YMIN, PN_SIDE_YMAX, PN_NSIDES } PnSide;
 typedef enum { PN_BC_NOFLOW, PN_BC_PRESSURE } PnBCType;
-typedef enum { PN_BRINE = 0, PN_GAS = 1 } PnPhase;
+/* A filling pore: the membrane has passed a throat into it and its brine
+ * is leaving at the rate the brine network takes it, held at p_gas less
+ * the capillary pressure of the meniscus in the pore body; it is gas once
+ * its brine is gone. */
+typedef enum { PN_BRINE = 0, PN_GAS = 1, PN_FILLING = 2 } PnPhase;
 extern const char *const PnSideNames[];
 
 typedef struct {
@@ -106,13 +110,22 @@ PetscErrorCode PnNetworkGetSolveInfo(PnNetwork net, PetscInt *iterations, double
  * the two opposite sides, no flow through the other two. */
 PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky);
 
-/* Two fluids (DESIGN 5). Every pore is brine or gas; gas pores hold the gas
- * pressure, take no brine, and the gas/brine interface (the membrane) lets
- * no brine through, so the brine is solved in its own pores only; both
- * pressures load the grain arcs of their own pores (ComputeForces). */
+/* Two fluids (DESIGN 5). Every pore is brine, gas or filling; gas pores
+ * hold the gas pressure, take no brine, and the gas/brine interface (the
+ * membrane) lets no brine through, so the brine is solved in its own pores
+ * only; filling pores hold p_gas - p_body and push their brine into the
+ * brine pores and held sides they touch; every pore's pressure loads the
+ * grain arcs of that pore (ComputeForces). SetPhase sets brine or gas. */
 PetscErrorCode PnNetworkSetPhase(PnNetwork net, PetscInt pore, PnPhase phase);
 PetscErrorCode PnNetworkGetPhases(PnNetwork net, const PnPhase **phase);
+/* The gas is held at p_gas (pressure control) ... */
 PetscErrorCode PnNetworkSetGasPressure(PnNetwork net, double p_gas);
+/* ... or is an isothermal ideal gas of this amount (p V, Pa m^3) spread
+ * over the gas pores: p_gas = amount / V_gas, which follows every pore the
+ * gas invades (rate control). */
+PetscErrorCode PnNetworkSetGasAmount(PnNetwork net, double amount);
+/* Gas pores' volume plus the gas already in filling pores (m^3). */
+PetscErrorCode PnNetworkGetGasVolume(PnNetwork net, double *volume);
 /* Capillary parameters of the entry-pressure law (-porenet_surface_tension,
  * -porenet_contact_angle in degrees, -porenet_entry_law). */
 PetscErrorCode PnNetworkSetCapillary(PnNetwork net, double surface_tension, double contact_angle);
@@ -121,14 +134,21 @@ PetscErrorCode PnNetworkSetCapillary(PnNetwork net, double surface_tension, doub
  * below w_min or touching grains; young-laplace-virtual opens those at the
  * virtual aperture beta r_harmonic). */
 PetscErrorCode PnNetworkGetEntryPressure(PnNetwork net, PetscInt t, double *p_entry);
-/* One burst of invasion: invasion percolation at the present gas and brine
- * pressures, always through the easiest membrane throat with p_gas -
- * p_brine >= p_entry, the front growing with each invaded pore, until no
- * throat of the front qualifies. Each invaded pore hands its brine to its
- * brine neighbours (a source in their next transient step, so brine mass is
- * conserved) or out through a held side; a brine pore with nowhere for its
- * brine to go is trapped and stays. Returns how many pores were invaded. */
-PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt *ninvaded);
+/* One burst of invasion: the membrane enters every brine pore of the gas
+ * front whose brine can leave (it reaches a held side through brine pores
+ * and open throats; otherwise it is trapped) and that the gas pressure
+ * reaches, p_gas >= p_brine + p_entry, in order of the gas pressure each
+ * needs. Entered pores become filling: the membrane advances no faster
+ * than their brine drains, which the transient solves resolve (each step
+ * moves the brine that left a filling pore into its gas; with the pore
+ * empty it is gas, and the front moves on at the next burst; if the brine
+ * pushes back, the membrane retreats and the pore is brine again). Brine
+ * mass is conserved by the solve itself. Enters at most max_entries pores
+ * (1, with solves to rest between bursts, is invasion percolation's
+ * quasi-static limit); returns how many it entered. */
+PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ninvaded);
+/* Whether throat t's two grains share a bond, and whether it is intact. */
+PetscErrorCode PnNetworkGetThroatBond(PnNetwork net, PetscInt t, PetscBool *bonded, PetscBool *intact);
 /* The pores of throat t: q < 0 for a throat to box side -1 - q. */
 PetscErrorCode PnNetworkGetThroatPores(PnNetwork net, PetscInt t, PetscInt *p, PetscInt *q);
 /* Whether a gas pore touches a box side (breakthrough at a drained side). */

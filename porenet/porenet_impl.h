@@ -61,6 +61,9 @@ struct _p_PnNetwork {
   /* state */
   PnPhase  *phase;        /* per pore; gas pores hold gas_pressure and take no brine */
   double    gas_pressure;
+  double    gas_amount; /* isothermal ideal gas as p V (Pa m^3), or < 0: gas_pressure held */
+  double   *fill_volume; /* filling pores: gas already in them (m^3) */
+  double   *fill_capillary; /* filling pores: capillary pressure of the meniscus in the pore body */
   double   *pressure, *volume_prev; /* volume_prev: swept volumes at the last solve */
   PetscInt *pore_origin; /* previous index of each pore after a rebuild, -1 new; NULL: identity */
   PetscBool have_volume_prev;
@@ -104,5 +107,12 @@ void           PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeomet
 /* solve.c */
 PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc);
 PetscErrorCode PnNetworkFreeSolver(PnNetwork net);
+/* twophase.c: the held pressure of a filling pore, and moving the brine
+ * that left filling pores over a step of dt into their gas. */
+static inline double PnFillingPressure(const PnNetwork net, PetscInt i)
+{
+  return net->gas_pressure - net->fill_capillary[i];
+}
+PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt);
 
 #endif

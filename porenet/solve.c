@@ -169,8 +169,10 @@ static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
     const PnThroat *th = &net->throat[t];
     if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE && PnFlowConductance(net, t) > 0) sealed[find_root(parent, th->p)] = 0;
   }
+  for (PetscInt i = 0; i < net->npore; i++)
+    if (net->phase[i] == PN_FILLING) sealed[find_root(parent, i)] = 0; /* a held pore fixes its cluster's level */
   for (PetscInt i = 0; i < net->npore; i++) {
-    sealed[i] = net->phase[i] == PN_GAS ? 0 : sealed[find_root(parent, i)]; /* gas pores are held at the gas pressure */
+    sealed[i] = net->phase[i] == PN_BRINE ? sealed[find_root(parent, i)] : 0; /* gas and filling pores are held */
     count += sealed[i];
   }
   return count;
@@ -193,7 +195,14 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
     const PnThroat *th = &net->throat[t];
     const double    g  = PnFlowConductance(net, t);
     if (g == 0) continue;
-    if (th->q >= 0) {
+    if (th->q >= 0 && (net->phase[th->p] == PN_FILLING) != (net->phase[th->q] == PN_FILLING)) {
+      /* a filling pore is held: its pressure enters its brine neighbour's
+       * right-hand side, as a held side's does */
+      const PetscInt f = net->phase[th->p] == PN_FILLING ? th->p : th->q, j = f == th->p ? th->q : th->p;
+      a[net->diag_pos[j]] += g;
+      b[j] += g * PnFillingPressure(net, f);
+    } else if (net->phase[th->p] == PN_FILLING) continue; /* between held pores */
+    else if (th->q >= 0) {
       a[net->diag_pos[th->p]] += g;
       a[net->diag_pos[th->q]] += g;
       a[net->throat_pos[2 * t]] -= g;
@@ -265,11 +274,12 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
         b[i]                = net->pressure[i];
       }
   }
-  /* Gas pores: no brine throat reaches them; they hold the gas pressure. */
+  /* Gas pores (no brine throat reaches them) hold the gas pressure,
+   * filling pores the gas pressure less their meniscus's. */
   for (PetscInt i = 0; i < net->npore; i++)
-    if (net->phase[i] == PN_GAS) {
+    if (net->phase[i] != PN_BRINE) {
       a[net->diag_pos[i]] = 1;
-      b[i]                = net->gas_pressure;
+      b[i]                = net->phase[i] == PN_GAS ? net->gas_pressure : PnFillingPressure(net, i);
     }
   PetscCall(MatSeqAIJRestoreArray(net->A, &a));
   PetscCall(VecRestoreArray(net->rhs, &b));
@@ -374,6 +384,7 @@ PetscErrorCode PnNetworkSolveTransient(PnNetwork net, double dt)
   PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before solving");
   PetscCheck(dt > 0 && PetscIsNormalReal(dt), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "time step %g must be positive and finite", dt);
   PetscCall(solve(net, dt));
+  PetscCall(PnNetworkAdvanceFilling(net, dt));
   PetscFunctionReturn(0);
 }
 

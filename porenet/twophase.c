@@ -1,5 +1,7 @@
 /* Two fluids: pore phases, the gas pressure, entry pressures and invasion
  * bursts (DESIGN 5). The brine solve and the forces read the phases. */
+#include <math.h>
+
 #include "porenet_impl.h"
 
 PetscErrorCode PnNetworkSetPhase(PnNetwork net, PetscInt pore, PnPhase phase)
@@ -7,6 +9,7 @@ PetscErrorCode PnNetworkSetPhase(PnNetwork net, PetscInt pore, PnPhase phase)
   PetscFunctionBeginUser;
   PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before setting phases");
   PetscCheck(pore >= 0 && pore < net->npore, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "pore %" PetscInt_FMT " is not in [0, %" PetscInt_FMT ")", pore, net->npore);
+  PetscCheck(phase == PN_BRINE || phase == PN_GAS, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "a pore is set brine or gas; it becomes filling by PnNetworkInvade()");
   if (net->phase[pore] == phase) PetscFunctionReturn(0);
   net->phase[pore] = phase;
   if (phase == PN_GAS) net->pressure[pore] = net->gas_pressure;
@@ -22,13 +25,41 @@ PetscErrorCode PnNetworkGetPhases(PnNetwork net, const PnPhase **phase)
   PetscFunctionReturn(0);
 }
 
+static void hold_gas_pressure(PnNetwork net, double p_gas)
+{
+  net->gas_pressure = p_gas;
+  for (PetscInt i = 0; net->setup && i < net->npore; i++)
+    if (net->phase[i] != PN_BRINE) net->pressure[i] = net->phase[i] == PN_GAS ? p_gas : PnFillingPressure(net, i);
+}
+
 PetscErrorCode PnNetworkSetGasPressure(PnNetwork net, double p_gas)
 {
   PetscFunctionBeginUser;
   PetscCheck(PetscIsNormalReal(p_gas) || p_gas == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "gas pressure %g is not finite", p_gas);
-  net->gas_pressure = p_gas;
+  net->gas_amount = -1;
+  hold_gas_pressure(net, p_gas);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetGasVolume(PnNetwork net, double *volume)
+{
+  PetscFunctionBeginUser;
+  *volume = 0;
   for (PetscInt i = 0; net->setup && i < net->npore; i++)
-    if (net->phase[i] == PN_GAS) net->pressure[i] = p_gas;
+    *volume += net->phase[i] == PN_GAS ? net->pore_volume[i] : net->phase[i] == PN_FILLING ? net->fill_volume[i] : 0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetGasAmount(PnNetwork net, double amount)
+{
+  double V;
+
+  PetscFunctionBeginUser;
+  PetscCheck(amount >= 0 && PetscIsNormalReal(amount + 1), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "gas amount %g must be >= 0", amount);
+  PetscCall(PnNetworkGetGasVolume(net, &V));
+  PetscCheck(V > 0, PETSC_COMM_SELF, PETSC_ERR_ORDER, "the gas amount needs a gas pore of positive volume (PnNetworkSetPhase)");
+  net->gas_amount = amount;
+  hold_gas_pressure(net, amount / V);
   PetscFunctionReturn(0);
 }
 
@@ -57,11 +88,11 @@ PetscErrorCode PnNetworkGetEntryPressure(PnNetwork net, PetscInt t, double *p_en
 }
 
 typedef struct {
-  double   p_entry;
+  double   p_needed; /* gas pressure that enters: p_brine + p_entry */
   PetscInt pore;
 } Candidate;
 
-/* A binary min-heap of candidates by entry pressure (ties by pore). */
+/* A binary min-heap of candidates by the gas pressure they need (ties by pore). */
 typedef struct {
   Candidate *c;
   PetscInt   n;
@@ -69,7 +100,7 @@ typedef struct {
 
 static PetscBool before(const Candidate *x, const Candidate *y)
 {
-  return x->p_entry < y->p_entry || (x->p_entry == y->p_entry && x->pore < y->pore) ? PETSC_TRUE : PETSC_FALSE;
+  return x->p_needed < y->p_needed || (x->p_needed == y->p_needed && x->pore < y->pore) ? PETSC_TRUE : PETSC_FALSE;
 }
 
 static void heap_push(Heap *h, Candidate x)
@@ -98,22 +129,34 @@ static Candidate heap_pop(Heap *h)
   return top;
 }
 
-/* Where an invaded pore's brine can go: brine neighbours through open
- * throats, and held sides (it then leaves the network). */
-static PetscInt recipients(PnNetwork net, const PetscInt *ptr, const PetscInt *adj, PetscInt pore, PetscInt *nbrine)
+/* The brine pores whose brine can leave the network: connected through
+ * open throats and brine pores to a held side. Breadth first from the
+ * held sides; queue has room for every pore. */
+static void mark_drained_brine(PnNetwork net, const PetscInt *ptr, const PetscInt *adj, PetscBool *drained, PetscInt *queue)
 {
-  PetscInt n = 0, held = 0;
-  for (PetscInt k = ptr[pore]; k < ptr[pore + 1]; k++) {
-    const PnThroat *th = &net->throat[adj[k]];
-    if (net->throat_cond[adj[k]] <= 0) continue;
-    if (th->q < 0) held += net->bc_type[-1 - th->q] == PN_BC_PRESSURE ? 1 : 0;
-    else if (net->phase[th->p == pore ? th->q : th->p] == PN_BRINE) n++;
+  PetscInt head = 0, tail = 0;
+  for (PetscInt i = 0; i < net->npore; i++) drained[i] = PETSC_FALSE;
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    if (th->q < 0 && net->throat_cond[t] > 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE && net->phase[th->p] == PN_BRINE && !drained[th->p]) {
+      drained[th->p] = PETSC_TRUE;
+      queue[tail++]  = th->p;
+    }
   }
-  *nbrine = n;
-  return n + held;
+  while (head < tail) {
+    const PetscInt i = queue[head++];
+    for (PetscInt k = ptr[i]; k < ptr[i + 1]; k++) {
+      const PnThroat *th = &net->throat[adj[k]];
+      const PetscInt  j  = th->q < 0 ? -1 : th->p == i ? th->q : th->p;
+      if (j < 0 || net->throat_cond[adj[k]] <= 0 || net->phase[j] != PN_BRINE || drained[j]) continue;
+      drained[j]    = PETSC_TRUE;
+      queue[tail++] = j;
+    }
+  }
 }
 
-/* Push the membrane throats of gas pore g that the gas pressure overcomes. */
+/* Push the membrane throats of gas pore g: candidates keyed by the gas
+ * pressure each needs, p_brine + p_entry. */
 static PetscErrorCode push_front(PnNetwork net, const PetscInt *ptr, const PetscInt *adj, PetscInt g, Heap *h)
 {
   PetscFunctionBeginUser;
@@ -125,15 +168,29 @@ static PetscErrorCode push_front(PnNetwork net, const PetscInt *ptr, const Petsc
     b = th->p == g ? th->q : th->p;
     if (net->phase[b] != PN_BRINE) continue;
     PetscCall(PnNetworkGetEntryPressure(net, adj[k], &pe));
-    if (pe < PETSC_MAX_REAL && net->gas_pressure - net->pressure[b] >= pe) heap_push(h, (Candidate){pe, b});
+    if (pe < PETSC_MAX_REAL) heap_push(h, (Candidate){net->pressure[b] + pe, b});
   }
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt *ninvaded)
+/* Past the throat the meniscus relaxes to the pore body's curvature (the
+ * Haines jump): in 2D a circle of the body's size, radius R from its area
+ * (pi R^2 = V / h), p_body = gamma cos(theta) / R, which is below the
+ * throat's 2 gamma cos(theta) / w wherever the body is wider than the
+ * throat. The lower capillary pressure drives the brine out and keeps
+ * the meniscus from retreating at the brine's smallest fluctuation. */
+static double body_capillary_pressure(PnNetwork net, PetscInt pore)
 {
-  PetscInt *ptr, *adj, *fill;
-  Heap      h = {NULL, 0};
+  const double c = cos(net->cap.contact_angle), R = sqrt(PetscMax(net->pore_volume[pore], 0) / (net->h * PETSC_PI));
+  if (c <= 0) return 0;
+  return R > 0 ? net->cap.surface_tension * c / R : PETSC_MAX_REAL;
+}
+
+PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ninvaded)
+{
+  PetscInt  *ptr, *adj, *fill, *queue;
+  PetscBool *drained;
+  Heap       h = {NULL, 0};
 
   PetscFunctionBeginUser;
   PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before PnNetworkInvade()");
@@ -149,34 +206,93 @@ PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt *ninvaded)
     adj[ptr[net->throat[t].p] + fill[net->throat[t].p]++] = t;
     if (net->throat[t].q >= 0) adj[ptr[net->throat[t].q] + fill[net->throat[t].q]++] = t;
   }
-  /* Invasion percolation at the present pressures: always through the
-   * easiest throat of the front the gas overcomes, the front growing with
-   * each invaded pore. Each pore's brine goes in equal shares to the brine
-   * neighbours it has then (their previous volume grows by the share, so
-   * their next transient step expels it, solve.c) or out through a held
-   * side; a pore with nowhere for its brine to go is trapped and stays. */
+  PetscCall(PetscMalloc2(net->npore, &drained, net->npore, &queue));
+  mark_drained_brine(net, ptr, adj, drained, queue);
+  /* The front at the present brine pressures, in order of the gas
+   * pressure each pore needs; only brine that can leave is displaced
+   * (trapping). An entered pore holds no gas yet, so p_gas is unchanged
+   * until the solves fill it. */
   PetscCall(PetscMalloc1(2 * net->nthroat + 1, &h.c));
   for (PetscInt i = 0; i < net->npore; i++)
     if (net->phase[i] == PN_GAS) PetscCall(push_front(net, ptr, adj, i, &h));
-  while (h.n) {
+  while (h.n && h.c[0].p_needed <= net->gas_pressure && *ninvaded < max_entries) {
     const Candidate c = heap_pop(&h);
     const PetscInt  b = c.pore;
-    PetscInt        nbrine;
-    if (net->phase[b] != PN_BRINE || recipients(net, ptr, adj, b, &nbrine) == 0) continue;
-    for (PetscInt k = ptr[b]; k < ptr[b + 1] && nbrine; k++) {
-      const PnThroat *th = &net->throat[adj[k]];
-      const PetscInt  j  = th->q < 0 ? -1 : th->p == b ? th->q : th->p;
-      if (j >= 0 && net->throat_cond[adj[k]] > 0 && net->phase[j] == PN_BRINE) net->volume_prev[j] += net->pore_volume[b] / nbrine;
-    }
-    net->phase[b]       = PN_GAS;
-    net->pressure[b]    = net->gas_pressure;
-    net->volume_prev[b] = net->pore_swept[b];
+    if (net->phase[b] != PN_BRINE || !drained[b]) continue;
+    net->phase[b]          = PN_FILLING;
+    net->fill_volume[b]    = 0;
+    net->fill_capillary[b] = PetscMin(c.p_needed - net->pressure[b], body_capillary_pressure(net, b));
+    net->pressure[b]       = PnFillingPressure(net, b);
     (*ninvaded)++;
-    PetscCall(push_front(net, ptr, adj, b, &h));
+    mark_drained_brine(net, ptr, adj, drained, queue); /* its brine no longer passes through it */
   }
   if (*ninvaded) net->pc_age = net->pc_reuse_max;
   PetscCall(PetscFree3(ptr, adj, fill));
+  PetscCall(PetscFree2(drained, queue));
   PetscCall(PetscFree(h.c));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
+{
+  PetscBool changed = PETSC_FALSE, *exit;
+  double    V;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscCalloc1(net->npore + 1, &exit));
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    if (PnFlowConductance(net, t) == 0) continue;
+    if (th->q < 0) exit[th->p] = exit[th->p] || net->bc_type[-1 - th->q] == PN_BC_PRESSURE;
+    else {
+      exit[th->p] = exit[th->p] || net->phase[th->q] == PN_BRINE;
+      exit[th->q] = exit[th->q] || net->phase[th->p] == PN_BRINE;
+    }
+  }
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    const double    g  = PnFlowConductance(net, t);
+    double          q; /* brine flow from p to q */
+    if (g == 0) continue;
+    if (th->q < 0) {
+      if (net->phase[th->p] != PN_FILLING || net->bc_type[-1 - th->q] != PN_BC_PRESSURE) continue;
+      q = g * (net->pressure[th->p] - net->bc_pressure[-1 - th->q]);
+    } else {
+      if (net->phase[th->p] != PN_FILLING && net->phase[th->q] != PN_FILLING) continue;
+      q = g * (net->pressure[th->p] - net->pressure[th->q]);
+      if (net->phase[th->q] == PN_FILLING) net->fill_volume[th->q] -= q * dt;
+    }
+    if (net->phase[th->p] == PN_FILLING) net->fill_volume[th->p] += q * dt;
+  }
+  /* Emptied: gas. Brine pushed back past the throat, or its brine cut off
+   * from any brine pore or held side by the gas and the other filling
+   * pores around it (trapped after all): the membrane retreats and the
+   * pore is brine again. */
+  for (PetscInt i = 0; i < net->npore; i++) {
+    if (net->phase[i] != PN_FILLING) continue;
+    if (net->fill_volume[i] >= net->pore_volume[i]) net->phase[i] = PN_GAS, changed = PETSC_TRUE;
+    else if (net->fill_volume[i] < 0 || !exit[i]) net->phase[i] = PN_BRINE, changed = PETSC_TRUE;
+    if (net->phase[i] != PN_FILLING) net->fill_volume[i] = 0;
+  }
+  PetscCall(PetscFree(exit));
+  if (changed) net->pc_age = net->pc_reuse_max;
+  if (net->gas_amount >= 0) {
+    PetscCall(PnNetworkGetGasVolume(net, &V));
+    net->gas_pressure = net->gas_amount / V;
+  }
+  hold_gas_pressure(net, net->gas_pressure);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetThroatBond(PnNetwork net, PetscInt t, PetscBool *bonded, PetscBool *intact)
+{
+  PnThroatGeometry g;
+
+  PetscFunctionBeginUser;
+  PetscCheck(t >= 0 && t < net->nthroat, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "throat %" PetscInt_FMT " is not in [0, %" PetscInt_FMT ")", t, net->nthroat);
+  PnNetworkThroatGeometry(net, t, &g);
+  *bonded = g.bonded;
+  *intact = g.intact;
   PetscFunctionReturn(0);
 }
 

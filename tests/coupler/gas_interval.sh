@@ -2,9 +2,9 @@
 # The invaded pattern's statistics do not depend on the coupling interval:
 # the gas-fracture case (cases/gas_fracture) at intervals of 5 and 20 DEM
 # steps must invade the same number of pores and break the same number of
-# bonds within 10 % (measured: identical counts, 40 pores and 75 bonds, and
-# the same axis angle and aspect ratio to 4 digits; the grains differ by up
-# to 2.5e-6 m).
+# bonds within 10 % (measured: 48 and 44 pores, 124 and 123 bonds; the
+# membrane advances as fast as the brine drains, which the interval
+# resolves).
 set -eu
 dempore=$1
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1

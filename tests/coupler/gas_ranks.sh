@@ -23,6 +23,6 @@ b = h5py.File(f"{sys.argv[1]}/np2/dempore.h5", "r")
 fa, fb = a["frames"][sorted(a["frames"])[-1]], b["frames"][sorted(b["frames"])[-1]]
 ga, gb = fa["pore_gas"][:], fb["pore_gas"][:]
 same = ga.shape == gb.shape and bool(np.all(ga == gb))
-print(f"gas pores: {int(ga.sum())} on 1 rank, {int(gb.sum())} on 2 ranks, {'the same set' if same else 'DIFFERENT'}")
+print(f"gas pores: {int((ga == 1).sum())} on 1 rank, {int((gb == 1).sum())} on 2 ranks, {'the same set' if same else 'DIFFERENT'}")
 sys.exit(0 if same else 1)
 PY

@@ -37,7 +37,7 @@ static double opening_pressure(PnNetwork net, double p_e, double p_max)
   for (double pg = 0.9 * p_e; pg <= p_max; pg *= 1.0001) {
     PetscInt n;
     OK(PnNetworkSetGasPressure(net, pg));
-    OK(PnNetworkInvade(net, &n));
+    OK(PnNetworkInvade(net, PETSC_MAX_INT, &n));
     if (n) return pg;
   }
   return 0;
@@ -143,32 +143,47 @@ static void uniform_gas_loads_no_grain(void **state)
   OK(PnPackFree(&pack));
 }
 
+/* Brine pores connected to a held side through open throats and brine
+ * pores, by relaxation until nothing changes (the slow, obvious way). */
+static void reference_drained(PnNetwork net, const PnPhase *phase, PetscBool *drained)
+{
+  PetscBool changed = PETSC_TRUE;
+  for (PetscInt i = 0; i < net->npore; i++) drained[i] = PETSC_FALSE;
+  while (changed) {
+    changed = PETSC_FALSE;
+    for (PetscInt t = 0; t < net->nthroat; t++) {
+      const PnThroat *th = &net->throat[t];
+      if (net->throat_cond[t] <= 0 || phase[th->p] != PN_BRINE) continue;
+      if (th->q < 0 ? net->bc_type[-1 - th->q] == PN_BC_PRESSURE && !drained[th->p] : phase[th->q] == PN_BRINE && drained[th->p] != drained[th->q]) {
+        drained[th->p] = drained[th->q < 0 ? th->p : th->q] = PETSC_TRUE;
+        changed                                             = PETSC_TRUE;
+      }
+    }
+  }
+}
+
 /* The reference: one pore at a time, always through the throat of least
- * entry pressure on the gas front whose brine pore has somewhere for its
- * brine to go; the invasion pressure is the running maximum. */
+ * entry pressure on the gas front whose brine pore still drains to a held
+ * side (trapping); the invasion pressure is the running maximum. */
 static PetscInt reference_ip(PnNetwork net, PetscInt injector, const double *pe, double *p_at)
 {
-  PnPhase *phase;
-  PetscInt count = 0;
-  double   P     = 0;
-  OK(PetscMalloc1(net->npore, &phase));
+  PnPhase   *phase;
+  PetscBool *drained;
+  PetscInt   count = 0;
+  double     P     = 0;
+  OK(PetscMalloc2(net->npore, &phase, net->npore, &drained));
   for (PetscInt i = 0; i < net->npore; i++) phase[i] = PN_BRINE, p_at[i] = -1;
   phase[injector] = PN_GAS;
   for (;;) {
     PetscInt best = -1;
     double   min  = PETSC_MAX_REAL;
+    reference_drained(net, phase, drained);
     for (PetscInt t = 0; t < net->nthroat; t++) {
       const PnThroat *th = &net->throat[t];
-      PetscInt        b, outlets = 0;
+      PetscInt        b;
       if (th->q < 0 || phase[th->p] == phase[th->q] || pe[t] >= min) continue;
       b = phase[th->p] == PN_BRINE ? th->p : th->q;
-      for (PetscInt u = 0; u < net->nthroat && !outlets; u++) {
-        const PnThroat *o = &net->throat[u];
-        if (net->throat_cond[u] <= 0 || (o->p != b && o->q != b)) continue;
-        if (o->q < 0) outlets = net->bc_type[-1 - o->q] == PN_BC_PRESSURE;
-        else outlets = phase[o->p == b ? o->q : o->p] == PN_BRINE;
-      }
-      if (outlets) {
+      if (drained[b]) {
         min  = pe[t];
         best = b;
       }
@@ -179,8 +194,31 @@ static PetscInt reference_ip(PnNetwork net, PetscInt injector, const double *pe,
     p_at[best]   = P;
     count++;
   }
-  OK(PetscFree(phase));
+  OK(PetscFree2(phase, drained));
   return count;
+}
+
+static PetscInt count_phase(PnNetwork net, PnPhase phase)
+{
+  PetscInt n = 0;
+  for (PetscInt i = 0; i < net->npore; i++) n += net->phase[i] == phase;
+  return n;
+}
+
+/* Transient steps of dt, and after each step that began and ended with no
+ * pore filling (its pressures are those of the present phases) a burst of
+ * at most max_entries pores, until a burst enters nothing. */
+static PetscErrorCode invade_to_rest(PnNetwork net, PetscInt max_entries, double dt)
+{
+  for (int k = 0; k < 100000; k++) {
+    const PetscInt filling = count_phase(net, PN_FILLING);
+    PetscInt       n;
+    PetscCall(PnNetworkSolveTransient(net, dt));
+    if (filling || count_phase(net, PN_FILLING)) continue; /* a burst sees the brine at rest */
+    PetscCall(PnNetworkInvade(net, max_entries, &n));
+    if (!n) return 0;
+  }
+  return PETSC_ERR_NOT_CONVERGED;
 }
 
 /* Both laws: the slot law (contacts closed) and the virtual one (every
@@ -202,6 +240,19 @@ static void invasion_percolation_order(void **state)
     for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
     OK(PnEntryLawFind(law, &net->entry_law));
     OK(PnNetworkSetUp(net));
+    {
+      /* the menisci are driven by 1e-6 of p_gas, below CG's tolerance
+       * against the gas pores' held rows: factor instead, with
+       * incompressible brine (trapped pores then have held rows, not
+       * vanishing storage) */
+      PC pc;
+      OK(KSPSetType(net->ksp, KSPPREONLY));
+      OK(KSPSetInitialGuessNonzero(net->ksp, PETSC_FALSE));
+      OK(KSPGetPC(net->ksp, &pc));
+      OK(PCSetType(pc, PCLU));
+      net->true_residual_check = PETSC_FALSE;
+      OK(PnNetworkSetFluid(net, 1e-3, PETSC_INFINITY));
+    }
     for (PetscInt i = 0; i < net->npore; i++) {
       const double dx = net->pore_node[2 * i] - 0.5 * (pack.box[0] + pack.box[1]), dy = net->pore_node[2 * i + 1] - 0.5 * (pack.box[2] + pack.box[3]);
       if (dx * dx + dy * dy < best) best = dx * dx + dy * dy, injector = i;
@@ -218,14 +269,11 @@ static void invasion_percolation_order(void **state)
     OK(PetscSortReal(net->nthroat, levels));
     for (PetscInt l = 0; l < net->nthroat && levels[l] < PETSC_MAX_REAL; l++) {
       const double pg = levels[l];
-      PetscInt     n;
       if (l && levels[l] == levels[l - 1]) continue;
-      OK(PnNetworkSetGasPressure(net, pg));
-      do {
-        OK(PnNetworkInvade(net, &n));
-        for (PetscInt i = 0; i < net->npore; i++)
-          if (net->phase[i] == PN_GAS && p_at[i] < 0 && i != injector) p_at[i] = pg, nnet++;
-      } while (n);
+      OK(PnNetworkSetGasPressure(net, pg * (1 + 1e-6))); /* at p_entry exactly the meniscus sits still */
+      OK(invade_to_rest(net, 1, 1e6)); /* one pore at a time: the quasi-static limit */
+      for (PetscInt i = 0; i < net->npore; i++)
+        if (net->phase[i] == PN_GAS && p_at[i] < 0 && i != injector) p_at[i] = pg, nnet++;
     }
     for (PetscInt i = 0; i < net->npore; i++) {
       if (i == injector) continue;
@@ -244,18 +292,68 @@ static void invasion_percolation_order(void **state)
   }
 }
 
-/* Brine mass across an invasion: the brine of the invaded pores enters the
- * next transient step and leaves through the held sides, less what the
- * brine's compression keeps: outflow dt + sum V / K_f dp = the volume
- * handed on, to the solver's tolerance. */
-static void invasion_conserves_brine(void **state)
+/* Rate control: an ideal gas amount spreads over the gas pores and the gas
+ * already in filling pores, p_g V_gas = amount after every step; filling
+ * at a constant amount stops where the gas pressure falls below what the
+ * menisci need, so at rest no throat to a brine pore that could drain
+ * is below p_g. */
+static void ideal_gas_fills_what_it_holds(void **state)
 {
   PnPack    pack;
   PnNetwork net;
-  double    handed = 0, out = 0, stored = 0, *p_old, *v_old;
-  PetscInt  n, injector = 0;
-  const double dt = 1e-3, K = 2.2e9;
-  PnPhase  *before;
+  PetscInt  entered = 0, gas;
+  double    V, amount, worst = 0, least_front = PETSC_MAX_REAL;
+  PetscBool *drained;
+  (void)state;
+  OK(PnPackRandom(500, 0.5e-4, 1e-4, 0.72, 5, 0.02, &pack));
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
+  OK(PnNetworkSetBox(net, pack.box));
+  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
+  OK(PnNetworkSetUp(net));
+  OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
+  amount = 4e4 * 20 * net->pore_volume[net->npore / 2]; /* 40 kPa in about 20 pores */
+  OK(PnNetworkSetGasAmount(net, amount));
+  for (int k = 0; k < 2000; k++) {
+    PetscInt n;
+    OK(PnNetworkInvade(net, PETSC_MAX_INT, &n));
+    OK(PnNetworkSolveTransient(net, 1e-3));
+    OK(PnNetworkGetGasVolume(net, &V));
+    entered += n;
+    worst = PetscMax(worst, fabs(net->gas_pressure * V / amount - 1));
+  }
+  gas = count_phase(net, PN_GAS);
+  OK(PetscMalloc1(net->npore, &drained));
+  reference_drained(net, net->phase, drained);
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    double          pe;
+    if (th->q < 0 || (net->phase[th->p] == PN_GAS) == (net->phase[th->q] == PN_GAS) || !drained[net->phase[th->p] == PN_GAS ? th->q : th->p]) continue;
+    OK(PnNetworkGetEntryPressure(net, t, &pe));
+    least_front = PetscMin(least_front, pe);
+  }
+  print_message("ideal gas: %" PetscInt_FMT " pores entered, %" PetscInt_FMT " gas, %" PetscInt_FMT " filling; |p_g V_gas / amount - 1| <= %.1e; p_g %.5g Pa, least entry pressure on the front %.5g Pa\n",
+                entered, gas, count_phase(net, PN_FILLING), worst, net->gas_pressure, least_front);
+  assert_true(gas > 3);
+  assert_true(worst < 1e-12);
+  assert_true(least_front >= net->gas_pressure * (1 - 1e-3));
+  OK(PetscFree(drained));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
+/* Brine mass while the membrane advances: over a step in which no filling
+ * pore empties, the gas gained is the brine that left the filling pores,
+ * which leaves through the held sides less what compression keeps:
+ * outflow dt + sum V / K_f dp = gain in gas volume, to the solver's
+ * tolerance. */
+static void invasion_conserves_brine(void **state)
+{
+  PnPack       pack;
+  PnNetwork    net;
+  double       out = 0, stored = 0, *p_old, V0, V1;
+  PetscInt     n;
+  const double dt = 1e-7, K = 2.2e9;
   (void)state;
   OK(PnPackRandom(500, 0.5e-4, 1e-4, 0.72, 4, 0.02, &pack));
   OK(PnNetworkCreate(&net));
@@ -264,18 +362,16 @@ static void invasion_conserves_brine(void **state)
   OK(PnNetworkSetFluid(net, 1e-3, K));
   for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
   OK(PnNetworkSetUp(net));
-  injector = net->npore / 2;
-  OK(PetscMalloc3(net->npore, &p_old, net->npore, &v_old, net->npore, &before));
-  OK(PnNetworkSetPhase(net, injector, PN_GAS));
+  OK(PetscMalloc1(net->npore, &p_old));
+  OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
   OK(PnNetworkSetGasPressure(net, 3e4));
-  OK(PetscArraycpy(before, net->phase, net->npore));
-  OK(PetscArraycpy(v_old, net->volume_prev, net->npore));
-  OK(PnNetworkInvade(net, &n));
-  assert_true(n > 10);
-  for (PetscInt i = 0; i < net->npore; i++)
-    if (before[i] == PN_BRINE && net->phase[i] == PN_BRINE) handed += net->volume_prev[i] - v_old[i];
+  OK(PnNetworkInvade(net, PETSC_MAX_INT, &n));
+  assert_true(n > 0);
+  OK(PnNetworkGetGasVolume(net, &V0));
   OK(PetscArraycpy(p_old, net->pressure, net->npore));
   OK(PnNetworkSolveTransient(net, dt));
+  assert_int_equal(count_phase(net, PN_FILLING), n); /* none emptied in the step */
+  OK(PnNetworkGetGasVolume(net, &V1));
   for (int s = 0; s < PN_NSIDES; s++) {
     double q;
     OK(PnNetworkGetBoundaryInflow(net, (PnSide)s, &q));
@@ -283,11 +379,11 @@ static void invasion_conserves_brine(void **state)
   }
   for (PetscInt i = 0; i < net->npore; i++)
     if (net->phase[i] == PN_BRINE) stored += net->pore_volume[i] / K * (net->pressure[i] - p_old[i]);
-  print_message("invaded %" PetscInt_FMT " pores: brine handed on %.6g m^3, out through the sides %.6g, stored by compression %.3g (imbalance %.2e)\n", n, handed, out, stored,
-                fabs(out + stored - handed) / handed);
-  assert_true(handed > 0);
-  assert_true(fabs(out + stored - handed) < 1e-6 * handed);
-  OK(PetscFree3(p_old, v_old, before));
+  print_message("%" PetscInt_FMT " pores filling: gas gained %.6g m^3, brine out through the sides %.6g, stored by compression %.3g (imbalance %.2e)\n", n, V1 - V0, out, stored,
+                fabs(out + stored - (V1 - V0)) / (V1 - V0));
+  assert_true(V1 > V0);
+  assert_true(fabs(out + stored - (V1 - V0)) < 1e-6 * (V1 - V0));
+  OK(PetscFree(p_old));
   OK(PnNetworkDestroy(&net));
   OK(PnPackFree(&pack));
 }
@@ -301,6 +397,7 @@ int main(int argc, char **argv)
     cmocka_unit_test(virtual_aperture_opens_touching_grains),
     cmocka_unit_test(uniform_gas_loads_no_grain),
     cmocka_unit_test(invasion_percolation_order),
+    cmocka_unit_test(ideal_gas_fills_what_it_holds),
     cmocka_unit_test(invasion_conserves_brine),
   };
   return RUN(tests);
