@@ -13,7 +13,8 @@
  * -coupler_steps.
  *
  * Mode of invasion, measured at the end: broken bonds per invaded pore,
- * mean grain displacement over the mean diameter, and the fraction of the
+ * mean grain displacement (less the sample's mean translation) over the
+ * mean diameter, and the fraction of the
  * throats inside the gas region that a broken bond opened (fracturing)
  * rather than ones never bonded, entered at the aperture they had
  * (capillary invasion). */
@@ -251,8 +252,14 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
     angle = 90 - fabs(atan2(2 * sxy, sxx - syy) * 0.5 * 180 / M_PI); /* of the major axis from vertical */
     PetscCall(count_branches(dp, s, 3 * (dp->rmin + dp->rmax), &branches));
     PetscCall(count_gas_throats(dp, &through_broken, &through_unbonded));
-    for (PetscInt i = 0; i < dp->ngrain; i++) moved += hypot(dp->disk[i].x - s->xy0[2 * i], dp->disk[i].y - s->xy0[2 * i + 1]);
-    moved /= dp->ngrain * (dp->rmin + dp->rmax);
+    {
+      /* less the sample's mean translation (two servo walls let it drift) */
+      double ux = 0, uy = 0;
+      for (PetscInt i = 0; i < dp->ngrain; i++) ux += dp->disk[i].x - s->xy0[2 * i], uy += dp->disk[i].y - s->xy0[2 * i + 1];
+      ux /= dp->ngrain, uy /= dp->ngrain;
+      for (PetscInt i = 0; i < dp->ngrain; i++) moved += hypot(dp->disk[i].x - s->xy0[2 * i] - ux, dp->disk[i].y - s->xy0[2 * i + 1] - uy);
+      moved /= dp->ngrain * (dp->rmin + dp->rmax);
+    }
     fclose(s->series);
     s->series = NULL;
     PetscCall(PetscFree(s->xy0));

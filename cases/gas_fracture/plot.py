@@ -11,30 +11,42 @@ from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.patches import Circle
 import numpy as np
 
-out = sys.argv[1]
-f = h5py.File(f"{out}/dempore.h5", "r")
-r = f["grains/radius"][:]
-pairs = f["bonds/grains"][:] if "bonds/grains" in f else np.zeros((0, 2), int)
-frames = sorted(f["frames"])
-pick = [frames[int(round(i))] for i in np.linspace(1, len(frames) - 1, 3)]
-fig, axes = plt.subplots(1, len(pick), figsize=(4 * len(pick), 6))
-for ax, name in zip(np.atleast_1d(axes), pick):
+
+def draw_frame(ax, f, name, scale=1e3):
+    """Grains, broken bonds and gas pores of frame `name` of dempore.h5 `f`
+    on `ax`, lengths times `scale` (mm by default)."""
+    r = f["grains/radius"][:] * scale
+    pairs = f["bonds/grains"][:] if "bonds/grains" in f else np.zeros((0, 2), int)
     g = f["frames"][name]
-    xy = g["grain_xy"][:] * 1e3
-    ax.add_collection(PatchCollection([Circle(c, rr * 1e3) for c, rr in zip(xy, r)], facecolor="0.85", edgecolor="0.5", linewidths=0.2))
+    xy = g["grain_xy"][:] * scale
+    ax.add_collection(PatchCollection([Circle(c, rr) for c, rr in zip(xy, r)], facecolor="0.85", edgecolor="0.5", linewidths=0.2))
     if len(pairs):
         broken = g["bond_intact"][:] == 0
         ax.add_collection(LineCollection(xy[pairs[broken]], colors="red", linewidths=1.2))
     if "pore_gas" in g:
         gas = g["pore_gas"][:] == 1
-        pxy = g["pore_xy"][:] * 1e3
+        pxy = g["pore_xy"][:] * scale
         ax.plot(pxy[gas, 0], pxy[gas, 1], "o", color="green", ms=3)
     ax.set_aspect("equal")
     ax.autoscale_view()
-    ax.set_title(f"t = {g.attrs['time_s']:.3g} s, {int(g.attrs['broken_bonds'])} broken bonds", fontsize=9)
-    ax.set_xlabel("x (mm)")
-np.atleast_1d(axes)[0].set_ylabel("y (mm)")
-fig.suptitle("grains grey, broken bonds red, gas-invaded pores green", fontsize=10)
-fig.tight_layout()
-fig.savefig(sys.argv[2], dpi=130)
-print(f"wrote {sys.argv[2]}")
+    return g
+
+
+def main(out, png):
+    f = h5py.File(f"{out}/dempore.h5", "r")
+    frames = sorted(f["frames"])
+    pick = [frames[int(round(i))] for i in np.linspace(1, len(frames) - 1, 3)]
+    fig, axes = plt.subplots(1, len(pick), figsize=(4 * len(pick), 6))
+    for ax, name in zip(np.atleast_1d(axes), pick):
+        g = draw_frame(ax, f, name)
+        ax.set_title(f"t = {g.attrs['time_s']:.3g} s, {int(g.attrs['broken_bonds'])} broken bonds", fontsize=9)
+        ax.set_xlabel("x (mm)")
+    np.atleast_1d(axes)[0].set_ylabel("y (mm)")
+    fig.suptitle("grains grey, broken bonds red, gas-invaded pores green", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=130)
+    print(f"wrote {png}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])

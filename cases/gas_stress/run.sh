@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Fracture pattern against the stress state (the seed's Figures 4 and 5):
+# the gas-fracture case under sigma_h = sigma_v / 2 and sigma_h = sigma_v,
+# three pack realisations each. Prints one row per run and the means per
+# stress state, and writes $out/stress_states.png: the last frame of each
+# run and, on one polar plot per stress state, the directions from the
+# injector to the invaded pores, with the orientation tensor's eigenvalue
+# ratio (1 = no preferred direction).
+#   cases/gas_stress/run.sh [dempore options]
+#   SEEDS="1 2" STEPS=200000 cases/gas_stress/run.sh
+source "$(dirname "$0")/../dempore_case.sh"
+seeds=${SEEDS:-1 2 3}
+run_one() {
+  local sh=$1 seed=$2; shift 2
+  local o="$out/sh${sh}_s$seed"
+  mkdir -p "$o"
+  "$dempore" -options_file "$top/cases/gas_fracture/case.opts" -dem_sigma_h "$sh" -dem_seed "$seed" -coupler_steps "${STEPS:-400000}" \
+    -dempore_out "$o" "$@" >"$o/run.log" 2>&1 || echo "sigma_h $sh seed $seed: failed, see $o/run.log" >&2
+}
+export -f run_one
+export out dempore top STEPS
+for sh in 5e4 1e5; do for s in $seeds; do echo "$sh $s"; done; done | xargs -P "${JOBS:-2}" -L1 bash -c 'run_one $0 $1 "${@:2}"' "$@"
+/usr/bin/python3 "$here/plot.py" "$out" $seeds
