@@ -11,3 +11,19 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 out=${OUT:-$here/out}
 mkdir -p "$out"
 dempore="$top/build/coupler/dempore"
+
+# gas_runs [options]: reads one gas-fracture run per line of stdin,
+# "DIR [options]", and runs them ${JOBS:-2} at a time, each with
+# cases/gas_fracture/case.opts, the line's options and then these; a run's
+# log is DIR/run.log, a failed run is named on stderr.
+gas_run() {
+  local o=$1
+  shift
+  mkdir -p "$o"
+  "$dempore" -options_file "$top/cases/gas_fracture/case.opts" -dempore_out "$o" "$@" >"$o/run.log" 2>&1 || echo "$o: failed, see $o/run.log" >&2
+}
+gas_runs() {
+  export -f gas_run
+  export dempore top
+  xargs -P "${JOBS:-2}" -L1 bash -c 'gas_run "$@" '"$(printf '%q ' "$@")" _
+}

@@ -48,6 +48,7 @@ PetscErrorCode DpCouplerCreate(MPI_Comm comm, DpCoupler *out)
   dp->rmax           = 0.6e-3;
   dp->phi0           = 0.75;
   dp->aspect         = 2;
+  dp->layer_scale    = 0.5;
   dp->density        = 2650;
   /* Quasi-static DEM: the grains' inertial time must stay short against
    * the loading (inertial number << 1) and the explicit coupling to stiff
@@ -126,6 +127,9 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(PetscOptionsReal("-dem_rmax", "Largest grain radius (m)", NULL, dp->rmax, &dp->rmax, NULL));
   PetscCall(PetscOptionsReal("-dem_phi0", "Packing fraction of the generated pack before compaction", NULL, dp->phi0, &dp->phi0, NULL));
   PetscCall(PetscOptionsReal("-dem_aspect", "Sample height / width", NULL, dp->aspect, &dp->aspect, NULL));
+  PetscCall(PetscOptionsReal("-dem_layer_fraction", "Layered sample: this fraction of the height, at the top, holds grains of radii scaled by -dem_layer_scale (0: one layer)", NULL,
+                             dp->layer_fraction, &dp->layer_fraction, NULL));
+  PetscCall(PetscOptionsReal("-dem_layer_scale", "Layered sample: radius scale of the top layer's grains (below 1: fine over coarse)", NULL, dp->layer_scale, &dp->layer_scale, NULL));
   PetscCall(PetscOptionsReal("-dem_density", "Grain density (kg/m^3)", NULL, dp->density, &dp->density, NULL));
   PetscCall(PetscOptionsReal("-dem_mass_scaling", "Grains (and walls) are this many times heavier than cylinders of the thickness h: quasi-static mass scaling; 1 is the physical mass",
                              NULL, dp->mass_scaling, &dp->mass_scaling, NULL));
@@ -159,6 +163,10 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
 
   PetscCheck(dp->ngrain >= 2, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_grains %" PetscInt_FMT ": need at least 2", dp->ngrain);
   PetscCheck(dp->rmin > 0 && dp->rmax >= dp->rmin, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_rmin %g -dem_rmax %g: need 0 < rmin <= rmax", dp->rmin, dp->rmax);
+  PetscCheck(dp->layer_fraction >= 0 && dp->layer_fraction < 1 && dp->layer_scale > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE,
+             "-dem_layer_fraction %g must be in [0, 1) and -dem_layer_scale %g positive", dp->layer_fraction, dp->layer_scale);
+  dp->rsmall = dp->layer_fraction > 0 ? PetscMin(1, dp->layer_scale) * dp->rmin : dp->rmin;
+  dp->rlarge = dp->layer_fraction > 0 ? PetscMax(1, dp->layer_scale) * dp->rmax : dp->rmax;
   PetscCheck(dp->bond_fraction >= 0 && dp->bond_fraction <= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-bond_fraction %g must be in [0, 1]", dp->bond_fraction);
   PetscCheck(dp->damping >= 0 && dp->damping < 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_damping %g: need 0 <= alpha < 1", dp->damping);
   PetscCheck(dp->sigma_v > 0 && dp->sigma_h > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_sigma_v %g -dem_sigma_h %g: stresses must be positive", dp->sigma_v,
@@ -172,12 +180,12 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
     if (dp->wall_stiffness <= 0) dp->wall_stiffness = 0.5 * dp->youngs * rmean;
     if (dp->bond_par.kn <= 0) dp->bond_par.kn = 0.1 * dp->youngs / (2 * rmean);
     if (dp->bond_par.ks <= 0) dp->bond_par.ks = 0.5 * dp->bond_par.kn;
-    if (dp->bond_gap_tol <= 0) dp->bond_gap_tol = 0.02 * dp->rmin;
+    if (dp->bond_gap_tol <= 0) dp->bond_gap_tol = 0.02 * dp->rsmall;
     /* The step resolves the Hertz contacts (a fifth of the Rayleigh time) and
      * the stiffest bond on the lightest grain (60 steps per period). */
     if (dp->dt <= 0) {
-      const double m_min = DpGrainMass(dp, dp->rmin) / dp->mass_scaling, k_bond = dp->bond_par.kn * 2 * dp->bond_lambda * dp->rmax * dp->thickness;
-      dp->dt = 0.2 * M_PI * dp->rmin * sqrt(dp->density / G) / (0.1631 * dp->poisson + 0.8766);
+      const double m_min = DpGrainMass(dp, dp->rsmall) / dp->mass_scaling, k_bond = dp->bond_par.kn * 2 * dp->bond_lambda * dp->rlarge * dp->thickness;
+      dp->dt = 0.2 * M_PI * dp->rsmall * sqrt(dp->density / G) / (0.1631 * dp->poisson + 0.8766);
       if (dp->bond_par.sigma_t > 0) dp->dt = PetscMin(dp->dt, 0.1 * sqrt(m_min / k_bond));
     }
   }
@@ -447,6 +455,41 @@ PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n)
   PetscFunctionReturn(0);
 }
 
+/* The random pack: one layer, or two stacked (the top fraction f of the
+ * height with radii scaled by s), each generated at the same packing
+ * fraction and width, their grain numbers in proportion to area over mean
+ * grain area. */
+static PetscErrorCode generate_pack(DpCoupler dp, PnPack *pack)
+{
+  const double f = dp->layer_fraction, s = dp->layer_scale;
+  PnPack       top;
+  PetscInt     ntop;
+  double       shift;
+
+  PetscFunctionBeginUser;
+  if (f == 0) {
+    PetscCall(PnPackRandomRect(dp->ngrain, dp->rmin, dp->rmax, dp->phi0, dp->aspect, (unsigned long)dp->seed, 0.02, pack));
+    PetscFunctionReturn(0);
+  }
+  ntop = (PetscInt)(dp->ngrain * (f / (s * s)) / ((1 - f) + f / (s * s)) + 0.5);
+  PetscCheck(ntop >= 1 && ntop < dp->ngrain, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_layer_fraction %g with %" PetscInt_FMT " grains leaves a layer empty", f, dp->ngrain);
+  {
+    /* a common width W = sqrt(A / aspect): each layer's height / W is the
+     * sample's aspect times the layer's share of the grain area */
+    const double a_bottom = (double)(dp->ngrain - ntop), a_top = ntop * s * s;
+    PetscCall(PnPackRandomRect(dp->ngrain - ntop, dp->rmin, dp->rmax, dp->phi0, dp->aspect * a_bottom / (a_bottom + a_top), (unsigned long)dp->seed, 0.02, pack));
+    PetscCall(PnPackRandomRect(ntop, s * dp->rmin, s * dp->rmax, dp->phi0, dp->aspect * a_top / (a_bottom + a_top), (unsigned long)dp->seed + 1, 0.02, &top));
+  }
+  shift = pack->box[3] - top.box[2];
+  PetscCall(PetscRealloc(sizeof(PnDisk) * (size_t)dp->ngrain, &pack->disk));
+  for (PetscInt i = 0; i < ntop; i++) pack->disk[pack->n + i] = (PnDisk){top.disk[i].x - top.box[0] + pack->box[0], top.disk[i].y + shift, top.disk[i].r};
+  pack->n      = dp->ngrain;
+  pack->box[1] = PetscMax(pack->box[1], pack->box[0] + top.box[1] - top.box[0]);
+  pack->box[3] = top.box[3] + shift;
+  PetscCall(PnPackFree(&top));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode write_data_file(DpCoupler dp, const PnPack *pack, const char *path)
 {
   FILE *fp;
@@ -455,8 +498,8 @@ static PetscErrorCode write_data_file(DpCoupler dp, const PnPack *pack, const ch
   fp = fopen(path, "w");
   PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
   fprintf(fp, "dempore grains (SI units)\n\n%" PetscInt_FMT " atoms\n1 atom types\n\n", pack->n);
-  fprintf(fp, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n", dp->dem_box[0], dp->dem_box[1], dp->dem_box[2], dp->dem_box[3], -dp->rmax,
-          dp->rmax);
+  fprintf(fp, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n", dp->dem_box[0], dp->dem_box[1], dp->dem_box[2], dp->dem_box[3], -dp->rlarge,
+          dp->rlarge);
   /* LIGGGHTS in 2D reads the density column as mass per area (measured:
    * rmass = pi r^2 times the column, not the sphere's 4/3 pi r^3 rho), so
    * the column is S rho h: the disks are cylinders of the thickness h the
@@ -492,7 +535,7 @@ static PetscErrorCode open_liggghts(DpCoupler dp, const char *datafile)
   PetscCall(command(dp, "variable restitution equal %.17g", dp->restitution));
   PetscCall(command(dp, "variable friction equal %.17g", dp->friction));
   PetscCall(command(dp, "variable dt equal %.17g", dp->dt));
-  PetscCall(command(dp, "variable skin equal %.17g", 0.2 * dp->rmax));
+  PetscCall(command(dp, "variable skin equal %.17g", 0.2 * dp->rlarge));
   lammps_file(dp->lmp, input);
   rc = lb_set_callback(dp->lmp, "coupler", step_callback, dp);
   PetscCheck(rc == 0, dp->comm, PETSC_ERR_ARG_WRONG, "%s must define `fix coupler all external pf/callback 1 1` (error %d)", input, rc);
@@ -530,7 +573,7 @@ PetscErrorCode DpCouplerPrepare(DpCoupler dp)
   PetscCall(PetscSNPrintf(datafile, sizeof(datafile), "%s/grains.data", dp->outdir));
   if (dp->rank == 0) {
     PetscCall(PetscMkdir(dp->outdir));
-    PetscCall(PnPackRandomRect(dp->ngrain, dp->rmin, dp->rmax, dp->phi0, dp->aspect, (unsigned long)dp->seed, 0.02, &pack));
+    PetscCall(generate_pack(dp, &pack));
     /* LIGGGHTS's domain leaves room around the walls; a grain reaching
      * its edge would be lost. */
     for (int d = 0; d < 2; d++) {
@@ -561,7 +604,11 @@ PetscErrorCode DpCouplerPrepare(DpCoupler dp)
     const double rmean = 0.5 * (dp->rmin + dp->rmax);
     dp->walls.control[s] = DP_WALL_STRESS;
     dp->walls.target[s]  = s < 2 ? dp->sigma_h : dp->sigma_v;
-    dp->walls.mass[s]    = DpGrainMass(dp, rmean) * DpWallsLength(&dp->walls, (PnSide)s) / (2 * rmean);
+    /* a light piston (a row of grains at their physical mass, not scaled)
+     * follows its stress faster than the mass-scaled sample responds; a
+     * row of scaled grains nearly doubled the uniaxial case's outflow
+     * error (0.089 against 0.049) */
+    dp->walls.mass[s] = DpGrainMass(dp, rmean) / dp->mass_scaling * DpWallsLength(&dp->walls, (PnSide)s) / (2 * rmean);
   }
   /* Done when the stresses are on target and the pack has stopped creeping
    * (the servo holds the stresses while grains still rearrange). */

@@ -15,17 +15,8 @@
 #   DIAMETERS_UM="20 1000" JOBS=1 cases/gas_grain_size/run.sh
 source "$(dirname "$0")/../dempore_case.sh"
 diameters=${DIAMETERS_UM:-20 40 80 160 400 1000}
-run_one() {
-  local d=$1; shift
-  local o="$out/d$d" r rate
-  mkdir -p "$o"
-  r=$(awk -v d="$d" 'BEGIN { print 0.5e-6 * d }')
-  rate=$(awk -v r="$r" 'BEGIN { print 3e-8 * (r / 5e-4)^2 }')
-  "$dempore" -options_file "$top/cases/gas_fracture/case.opts" -porenet_entry_law young-laplace-virtual -bond_fraction 0.5 \
-    -dem_rmin "$(awk -v r="$r" 'BEGIN { print 0.8 * r }')" -dem_rmax "$(awk -v r="$r" 'BEGIN { print 1.2 * r }')" -gas_rate "$rate" \
-    -coupler_steps 400000 -dempore_out "$o" "$@" >"$o/run.log" 2>&1 || echo "d = $d um: failed, see $o/run.log" >&2
-}
-export -f run_one
-export out dempore top
-printf '%s\n' $diameters | xargs -P "${JOBS:-2}" -I{} bash -c 'run_one {} "$@"' _ "$@"
+for d in $diameters; do
+  awk -v d="$d" -v o="$out/d$d" 'BEGIN { r = 0.5e-6 * d
+    printf "%s -porenet_entry_law young-laplace-virtual -bond_fraction 0.5 -dem_rmin %g -dem_rmax %g -gas_rate %g -coupler_steps 400000\n", o, 0.8 * r, 1.2 * r, 3e-8 * (r / 5e-4)^2 }'
+done | gas_runs "$@"
 /usr/bin/python3 "$here/plot.py" "$out" $diameters

@@ -60,7 +60,7 @@ for row, (sh, label) in enumerate(states):
         ang = np.arctan2(n[:, 1], n[:, 0])
         ax.hist(np.concatenate([ang, ang + np.pi]), bins=24, color="green", alpha=0.7)  # axial data: both senses
         ax.set_yticklabels([])
-        ax.set_title(f"directions from the injector\neigenvalue ratio {np.mean([m[-1] for m in means]):.2f} (mean)", fontsize=9)
+        ax.set_title(f"directions from the injector\neigenvalue ratio {np.mean([m[-1] for m in means]):.2f} (mean)", fontsize=9, pad=18)
 fig.suptitle("gas injection under anisotropic and isotropic stress (broken bonds red, gas green)", fontsize=10)
 fig.tight_layout()
 fig.savefig(f"{out}/stress_states.png", dpi=120)

@@ -10,14 +10,7 @@
 #   SEEDS="1 2" STEPS=200000 cases/gas_stress/run.sh
 source "$(dirname "$0")/../dempore_case.sh"
 seeds=${SEEDS:-1 2 3}
-run_one() {
-  local sh=$1 seed=$2; shift 2
-  local o="$out/sh${sh}_s$seed"
-  mkdir -p "$o"
-  "$dempore" -options_file "$top/cases/gas_fracture/case.opts" -dem_sigma_h "$sh" -dem_seed "$seed" -coupler_steps "${STEPS:-400000}" \
-    -dempore_out "$o" "$@" >"$o/run.log" 2>&1 || echo "sigma_h $sh seed $seed: failed, see $o/run.log" >&2
-}
-export -f run_one
-export out dempore top STEPS
-for sh in 5e4 1e5; do for s in $seeds; do echo "$sh $s"; done; done | xargs -P "${JOBS:-2}" -L1 bash -c 'run_one $0 $1 "${@:2}"' "$@"
+for sh in 5e4 1e5; do
+  for s in $seeds; do echo "$out/sh${sh}_s$s -dem_sigma_h $sh -dem_seed $s -coupler_steps ${STEPS:-400000}"; done
+done | gas_runs "$@"
 /usr/bin/python3 "$here/plot.py" "$out" $seeds
