@@ -10,11 +10,11 @@ echo "E_Pa,Kf_Pa,Kv_Pa,alpha,n,c_predicted,c_fitted,err_qout" >"$table"
 printf "%8s %8s %10s %7s %7s %12s %12s %7s %8s\n" E K_f K_v alpha n c_pred c_fit ratio err_qout
 for pair in ${PAIRS:-1e8:2.2e9 1e8:2.2e7 1e8:2.2e6 3e8:2.2e9}; do
   E=${pair%:*} Kf=${pair#*:}
-  out="$out/E${E}_Kf${Kf}"
-  mkdir -p "$out"
-  "$dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -dem_youngs "$E" -porenet_bulk_modulus "$Kf" -dempore_out "$out" "$@" >"$out/run.log" 2>&1 ||
-    { echo "E $E K_f $Kf: failed, see $out/run.log"; continue; }
-  last=$(grep '^k=' "$out/run.log")
+  o="$out/E${E}_Kf${Kf}"
+  mkdir -p "$o"
+  "$dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -dem_youngs "$E" -porenet_bulk_modulus "$Kf" -dempore_out "$o" "$@" >"$o/run.log" 2>&1 ||
+    { echo "E $E K_f $Kf: failed, see $o/run.log"; continue; }
+  last=$(grep '^k=' "$o/run.log")
   get() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<" $last"; }
   echo "$E,$Kf,$(get Kv),$(get alpha),$(get n),$(get c),$(get c_fit),$(get err_qout)" >>"$table"
   awk -v E="$E" -v Kf="$Kf" -v Kv="$(get Kv)" -v a="$(get alpha)" -v n="$(get n)" -v c="$(get c)" -v cf="$(get c_fit)" -v eo="$(get err_qout)" \

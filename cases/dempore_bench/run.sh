@@ -9,10 +9,10 @@ source "$(dirname "$0")/../dempore_case.sh"
 steps=${STEPS:-2000}
 printf "%8s %11s %11s %12s %11s %9s %9s %9s %9s %9s\n" grains "DEM us/st" "bonds us/st" "couple ms" "us/grain" update geometry assemble solve forces
 for n in ${SIZES:-1000 10000}; do
-  out="$out/n$n"
-  mkdir -p "$out"
+  o="$out/n$n"
+  mkdir -p "$o"
   "$dempore" -dempore_scene hold -dem_grains "$n" -dem_youngs 1e8 -coupler_interval 10 -coupler_steps "$steps" \
-    -coupler_report "$steps" -dempore_out "$out" -log_view "$@" >"$out/run.log" 2>&1
+    -coupler_report "$steps" -dempore_out "$o" -log_view "$@" >"$o/run.log" 2>&1
   # Event lines: name count ratio time ...; the scene's steps are the last
   # `steps` of DpBondsWalls' count, the coupling steps DpCouple's.
   awk -v n="$n" -v steps="$steps" '
@@ -24,6 +24,6 @@ for n in ${SIZES:-1000 10000}; do
     END {
       printf "%8d %11.2f %11.2f %12.3f %11.3f %9.3f %9.3f %9.3f %9.3f %9.3f\n", n, 1e6 * loop / lsteps, 1e6 * bw / bwc, 1e3 * cp / cpc,
         1e6 * cp / cpc / n, 1e3 * up / cpc, 1e3 * ge / cpc, 1e3 * as / cpc, 1e3 * so / cpc, 1e3 * fo / cpc
-    }' "$out/run.log" "$out/liggghts.log"
+    }' "$o/run.log" "$o/liggghts.log"
 done
 echo "(stage columns: ms per coupling step; DEM us/st: LIGGGHTS loop time per step of the last run, callback included)"

@@ -1,5 +1,6 @@
 """Table and figure of cases/gas_stress: shape measures per run and per
-stress state, and the directions from the injector to the invaded pores."""
+stress state, and the directions from the injector to the invaded pores
+(their orientation tensor per run, and of all runs of a state together)."""
 import os
 import re
 import sys
@@ -54,13 +55,15 @@ for row, (sh, label) in enumerate(states):
         draw_frame(ax, f, sorted(f["frames"])[-1])
         ax.set_title(f"{label}, seed {seed}", fontsize=9)
     if means:
-        print(f"{label + ' mean':>22} {'':>4} " + " ".join(f"{v:14.4g}" for v in np.mean(means, axis=0)))
         n = np.vstack(dirs)
+        w = np.linalg.eigvalsh(n.T @ n / len(n))
+        print(f"{label + ' mean':>22} {'':>4} " + " ".join(f"{v:14.4g}" for v in np.mean(means, axis=0)))
+        print(f"{label:>22}: eigenvalue ratio of the orientation tensor of all runs' directions together {w[0] / w[1]:.3f}")
         ax = fig.add_subplot(2, len(seeds) + 1, row * (len(seeds) + 1) + len(seeds) + 1, projection="polar")
         ang = np.arctan2(n[:, 1], n[:, 0])
         ax.hist(np.concatenate([ang, ang + np.pi]), bins=24, color="green", alpha=0.7)  # axial data: both senses
         ax.set_yticklabels([])
-        ax.set_title(f"directions from the injector\neigenvalue ratio {np.mean([m[-1] for m in means]):.2f} (mean)", fontsize=9, pad=18)
+        ax.set_title(f"directions from the injector, all runs\neigenvalue ratio {w[0] / w[1]:.2f}", fontsize=9, pad=18)
 fig.suptitle("gas injection under anisotropic and isotropic stress (broken bonds red, gas green)", fontsize=10)
 fig.tight_layout()
 fig.savefig(f"{out}/stress_states.png", dpi=120)

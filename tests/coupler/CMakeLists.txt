@@ -36,7 +36,7 @@ set_tests_properties(dempore_lost_grain PROPERTIES TIMEOUT 300)
 # Gas-driven fracture under sigma_h = sigma_v / 2 (cases/gas_fracture,
 # seed 1): the invaded region grows vertical and long. The issue's bounds
 # for one realisation: major axis within 20 degrees of vertical, aspect
-# ratio at least 2 (measured 7.1 degrees and 15.7).
+# ratio at least 2 (measured 11.6 degrees and 2.8).
 add_test(NAME dempore_gas_fracture COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore>
          "axis_angle_deg<20 aspect_ratio>2 invaded_pores>10" -- -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts)
 set_tests_properties(dempore_gas_fracture PROPERTIES TIMEOUT 300)
@@ -48,3 +48,20 @@ set_tests_properties(dempore_gas_interval PROPERTIES TIMEOUT 300)
 # One and two ranks invade the same pores.
 add_test(NAME dempore_gas_ranks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gas_ranks.sh $<TARGET_FILE:dempore>)
 set_tests_properties(dempore_gas_ranks PROPERTIES TIMEOUT 300)
+
+# The two end members of the grain-size sweep (cases/gas_grain_size): with
+# the capillary entry between touching grains p_e = 4 gamma / (beta d)
+# against sigma_h = 50 kPa, N = p_e / sigma_h is 0.058 at d = 1 mm
+# (capillary invasion: the gas percolates to the drained top through
+# unbonded throats, which ends the run; measured no broken bond, none of
+# the gas throats opened by one) and 2.9 at d = 20 um (fracturing:
+# measured 3.3 bonds per invaded pore, 16 % of the gas throats opened by
+# broken bonds). The bounds sit between the two modes, at least 3 times
+# from the fine measurements; at a coupling interval of 10 the coarse
+# sample broke 0.028 bonds per invaded pore.
+set(GAS_CAPILLARY -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts -porenet_entry_law young-laplace-virtual -bond_fraction 0.5 -coupler_steps 400000)
+add_test(NAME dempore_gas_coarse_capillary COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore>
+         "bonds_per_pore<0.1 bond_opened_fraction<0.02 breakthrough>1 invaded_pores>100" -- ${GAS_CAPILLARY} -dem_rmin 4e-4 -dem_rmax 6e-4 -gas_rate 3e-8)
+add_test(NAME dempore_gas_fine_fractures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore>
+         "bonds_per_pore>0.5 bond_opened_fraction>0.05" -- ${GAS_CAPILLARY} -dem_rmin 8e-6 -dem_rmax 1.2e-5 -gas_rate 1.2e-11)
+set_tests_properties(dempore_gas_coarse_capillary dempore_gas_fine_fractures PROPERTIES TIMEOUT 300)
