@@ -14,11 +14,17 @@ static PetscInt find_bond(const PnNetwork net, PetscInt a, PetscInt b)
   return -1;
 }
 
-/* The box side that the outward normal (nx, ny) of a hull edge faces. */
-static PnSide facing_side(double nx, double ny)
+/* The box side a hull edge from grain a to grain b (outward normal to its
+ * right) drains to: of the two sides its normal faces, the nearer to the
+ * edge's midpoint. The normal alone sends a notch in the hull half-way up
+ * a side wall, whose normal points up, to the top. */
+static PnSide facing_side(const double box[4], const PnDisk *a, const PnDisk *b)
 {
-  if (PetscAbsReal(nx) >= PetscAbsReal(ny)) return nx < 0 ? PN_SIDE_XMIN : PN_SIDE_XMAX;
-  return ny < 0 ? PN_SIDE_YMIN : PN_SIDE_YMAX;
+  const double nx = b->y - a->y, ny = -(b->x - a->x), mx = 0.5 * (a->x + b->x), my = 0.5 * (a->y + b->y);
+  const PnSide sx = nx < 0 ? PN_SIDE_XMIN : PN_SIDE_XMAX, sy = ny < 0 ? PN_SIDE_YMIN : PN_SIDE_YMAX;
+  const double dx = nx < 0 ? mx - box[0] : box[1] - mx, dy = ny < 0 ? my - box[2] : box[3] - my;
+  if (nx == 0 || ny == 0) return nx == 0 ? sy : sx;
+  return dx < dy || (dx == dy && PetscAbsReal(nx) >= PetscAbsReal(ny)) ? sx : sy;
 }
 
 /* Edges are matched through buckets keyed by their lower grain (a
@@ -69,7 +75,7 @@ PetscErrorCode PnNetworkBuildThroats(PnNetwork net)
       PetscCheck(twins <= 1, PETSC_COMM_SELF, PETSC_ERR_PLIB, "edge %" PetscInt_FMT "-%" PetscInt_FMT " is shared by more than two cells", a, b);
       if (!twins) {
         const PnDisk *ga = &net->grain[a], *gb = &net->grain[b];
-        t->q = -1 - (PetscInt)facing_side(gb->y - ga->y, -(gb->x - ga->x));
+        t->q = -1 - (PetscInt)facing_side(net->box, ga, gb);
       }
       nt++;
     }
