@@ -17,7 +17,8 @@
  * mean diameter, and the fraction of the
  * throats inside the gas region that a broken bond opened (fracturing)
  * rather than ones never bonded, entered at the aperture they had
- * (capillary invasion). */
+ * (capillary invasion). And the largest change of the brine in the
+ * network plus what has left it, over the gas volume (mass balance). */
 #include <math.h>
 #include <string.h>
 
@@ -29,6 +30,7 @@ typedef struct {
   double    amount; /* isothermal gas amount as p V (Pa m^3) */
   PetscInt  entered, injector;
   PetscInt  broken0; /* bonds broken before the gas */
+  double    brine0, brine_error; /* brine in + out of the network at the start; largest change since, over the gas volume */
   double   *xy0;     /* grain centres when the gas started */
   PetscBool breakthrough;
   FILE     *series;
@@ -120,6 +122,11 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
     s->amount = 0; /* the injector starts at the brine's pressure, 0 */
     PetscCall(set_gas_pressure(dp, s));
     s->broken0 = dp->nbroken;
+    {
+      double W, O;
+      PetscCall(PnNetworkGetBrineVolume(dp->net, &W, &O));
+      s->brine0 = W + O;
+    }
     PetscCall(PetscMalloc1(2 * dp->ngrain, &s->xy0));
     for (PetscInt i = 0; i < dp->ngrain; i++) s->xy0[2 * i] = dp->disk[i].x, s->xy0[2 * i + 1] = dp->disk[i].y;
     PetscCall(PetscSNPrintf(path, sizeof(path), "%s/gas_series.csv", dp->outdir));
@@ -174,7 +181,10 @@ static PetscErrorCode report(DpCoupler dp, void *ctx)
     const double  *p;
     PetscInt       npore, ngas = 0, nfill = 0;
     double         V;
+    double         W, O;
     PetscCall(PnNetworkGetGasVolume(dp->net, &V));
+    PetscCall(PnNetworkGetBrineVolume(dp->net, &W, &O));
+    s->brine_error = PetscMax(s->brine_error, PetscAbsReal(W + O - s->brine0) / V);
     PetscCall(PnNetworkGetPhases(dp->net, &phase));
     PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
     PetscCall(PnNetworkGetPressures(dp->net, &p));
@@ -265,9 +275,9 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
     PetscCall(PetscFree(s->xy0));
     PetscCall(PetscPrintf(PETSC_COMM_SELF,
                           "axis_angle_deg=%.4g aspect_ratio=%.4g branches=%" PetscInt_FMT " broken_bonds=%" PetscInt_FMT " invaded_pores=%" PetscInt_FMT
-                          " breakthrough=%d entered=%" PetscInt_FMT " bonds_per_pore=%.4g displacement_over_d=%.4g bond_opened_fraction=%.4g\n",
+                          " breakthrough=%d entered=%" PetscInt_FMT " bonds_per_pore=%.4g displacement_over_d=%.4g bond_opened_fraction=%.4g brine_balance=%.3g\n",
                           angle, l2 > 0 ? sqrt(l1 / l2) : INFINITY, branches, broken, n - 1, s->breakthrough ? 1 : 0, s->entered, n > 1 ? (double)broken / (n - 1) : 0.0, moved,
-                          through_broken + through_unbonded ? (double)through_broken / (through_broken + through_unbonded) : 0.0));
+                          through_broken + through_unbonded ? (double)through_broken / (through_broken + through_unbonded) : 0.0, s->brine_error));
   }
   PetscFunctionReturn(0);
 }

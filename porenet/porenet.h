@@ -126,6 +126,12 @@ PetscErrorCode PnNetworkSetGasPressure(PnNetwork net, double p_gas);
 PetscErrorCode PnNetworkSetGasAmount(PnNetwork net, double amount);
 /* Gas pores' volume plus the gas already in filling pores (m^3). */
 PetscErrorCode PnNetworkGetGasVolume(PnNetwork net, double *volume);
+/* Brine in the network as the transient solves count it (the volumes of
+ * brine pores at the last step plus their compression V p / K_f, and what
+ * is left in filling pores), and the brine that has left through the held
+ * sides since set-up (m^3): their sum changes only by the solver's
+ * tolerance. */
+PetscErrorCode PnNetworkGetBrineVolume(PnNetwork net, double *volume, double *outflow);
 /* Capillary parameters of the entry-pressure law (-porenet_surface_tension,
  * -porenet_contact_angle in degrees, -porenet_entry_law). */
 PetscErrorCode PnNetworkSetCapillary(PnNetwork net, double surface_tension, double contact_angle);

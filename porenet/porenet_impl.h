@@ -64,6 +64,7 @@ struct _p_PnNetwork {
   double    gas_amount; /* isothermal ideal gas as p V (Pa m^3), or < 0: gas_pressure held */
   double   *fill_volume; /* filling pores: gas already in them (m^3) */
   double   *fill_capillary; /* filling pores: capillary pressure of the meniscus in the pore body */
+  double    brine_outflow;   /* brine volume out through the held sides over all transient steps (m^3) */
   double   *pressure, *volume_prev; /* volume_prev: swept volumes at the last solve */
   PetscInt *pore_origin; /* previous index of each pore after a rebuild, -1 new; NULL: identity */
   PetscBool have_volume_prev;

@@ -359,6 +359,11 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   } else if (its > 2 * net->pc_iterations_ref + 4) net->pc_age = net->pc_reuse_max; /* reuse no longer pays */
   net->pc_age++;
   PetscCall(VecGetArray(net->x, &x));
+  /* A filling pore's brine is held by its menisci: the change of its
+   * volume is the gas's. */
+  if (dt > 0 && net->have_volume_prev)
+    for (PetscInt i = 0; i < net->npore; i++)
+      if (net->phase[i] == PN_FILLING) net->fill_volume[i] += net->pore_swept[i] - net->volume_prev[i];
   /* The skeleton predictor stored V beta dp of this step's pressure change
    * already; the next step's source counts only what the pores' actual
    * volume change adds to it, so the sum over steps is the actual change. */
@@ -384,6 +389,11 @@ PetscErrorCode PnNetworkSolveTransient(PnNetwork net, double dt)
   PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before solving");
   PetscCheck(dt > 0 && PetscIsNormalReal(dt), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "time step %g must be positive and finite", dt);
   PetscCall(solve(net, dt));
+  for (int s = 0; s < PN_NSIDES; s++) {
+    double q;
+    PetscCall(PnNetworkGetBoundaryInflow(net, (PnSide)s, &q));
+    net->brine_outflow -= q * dt;
+  }
   PetscCall(PnNetworkAdvanceFilling(net, dt));
   PetscFunctionReturn(0);
 }

@@ -41,12 +41,20 @@ PetscErrorCode PnNetworkSetGasPressure(PnNetwork net, double p_gas)
   PetscFunctionReturn(0);
 }
 
+/* How much of a filling pore the gas holds: the brine gone over what the
+ * flow counts in the pore; the gas volume itself is of the pore's volume
+ * with the overlap correction, as for gas pores. */
+static double filled_share(PnNetwork net, PetscInt i)
+{
+  return net->volume_prev[i] > 0 ? PetscMin(1, net->fill_volume[i] / net->volume_prev[i]) : 1;
+}
+
 PetscErrorCode PnNetworkGetGasVolume(PnNetwork net, double *volume)
 {
   PetscFunctionBeginUser;
   *volume = 0;
   for (PetscInt i = 0; net->setup && i < net->npore; i++)
-    *volume += net->phase[i] == PN_GAS ? net->pore_volume[i] : net->phase[i] == PN_FILLING ? net->fill_volume[i] : 0;
+    *volume += net->phase[i] == PN_GAS ? net->pore_volume[i] : net->phase[i] == PN_FILLING ? net->pore_volume[i] * filled_share(net, i) : 0;
   PetscFunctionReturn(0);
 }
 
@@ -129,6 +137,30 @@ static Candidate heap_pop(Heap *h)
   return top;
 }
 
+/* The throats of every pore: those of pore i are adj[ptr[i] .. ptr[i+1]). */
+static PetscErrorCode pore_throats(PnNetwork net, PetscInt **ptr_out, PetscInt **adj_out)
+{
+  PetscInt *ptr, *adj, *fill;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc2(net->npore + 1, &ptr, 2 * net->nthroat + 1, &adj));
+  PetscCall(PetscCalloc1(net->npore + 1, &fill));
+  PetscCall(PetscArrayzero(ptr, net->npore + 1));
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    ptr[net->throat[t].p + 1]++;
+    if (net->throat[t].q >= 0) ptr[net->throat[t].q + 1]++;
+  }
+  for (PetscInt i = 0; i < net->npore; i++) ptr[i + 1] += ptr[i];
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    adj[ptr[net->throat[t].p] + fill[net->throat[t].p]++] = t;
+    if (net->throat[t].q >= 0) adj[ptr[net->throat[t].q] + fill[net->throat[t].q]++] = t;
+  }
+  PetscCall(PetscFree(fill));
+  *ptr_out = ptr;
+  *adj_out = adj;
+  PetscFunctionReturn(0);
+}
+
 /* The brine pores whose brine can leave the network: connected through
  * open throats and brine pores to a held side. Breadth first from the
  * held sides; queue has room for every pore. */
@@ -173,6 +205,26 @@ static PetscErrorCode push_front(PnNetwork net, const PetscInt *ptr, const Petsc
   PetscFunctionReturn(0);
 }
 
+/* Brine dv (m^3) that pore i's bookkeeping is off by when it changes
+ * phase goes to its drained brine neighbours (those whose brine reaches a
+ * held side; a trapped cluster of incompressible brine could take none)
+ * and held sides in equal shares: a neighbour's next transient step
+ * expels (dv > 0) or takes in (dv < 0) its share; a side's share counts
+ * as having left. A pore with neither keeps the error. */
+static void spread_brine(PnNetwork net, PetscInt i, double dv, const PetscInt *ptr, const PetscInt *adj, const PetscBool *drained)
+{
+  PetscInt n = 0;
+  for (int pass = 0; pass < 2; pass++)
+    for (PetscInt k = ptr[i]; k < ptr[i + 1]; k++) {
+      const PnThroat *th = &net->throat[adj[k]];
+      const PetscInt  j  = th->q < 0 ? -1 : th->p == i ? th->q : th->p;
+      if (net->throat_cond[adj[k]] <= 0 || (j < 0 ? net->bc_type[-1 - th->q] != PN_BC_PRESSURE : !drained[j])) continue;
+      if (pass == 0) n++;
+      else if (j >= 0) net->volume_prev[j] += dv / n;
+      else net->brine_outflow += dv / n;
+    }
+}
+
 /* Past the throat the meniscus relaxes to the pore body's curvature (the
  * Haines jump): in 2D a circle of the body's size, radius R from its area
  * (pi R^2 = V / h), p_body = gamma cos(theta) / R, which is below the
@@ -188,24 +240,14 @@ static double body_capillary_pressure(PnNetwork net, PetscInt pore)
 
 PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ninvaded)
 {
-  PetscInt  *ptr, *adj, *fill, *queue;
+  PetscInt  *ptr, *adj, *queue;
   PetscBool *drained;
   Heap       h = {NULL, 0};
 
   PetscFunctionBeginUser;
   PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before PnNetworkInvade()");
   *ninvaded = 0;
-  /* pore -> throats */
-  PetscCall(PetscCalloc3(net->npore + 1, &ptr, 2 * net->nthroat + 1, &adj, net->npore + 1, &fill));
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    ptr[net->throat[t].p + 1]++;
-    if (net->throat[t].q >= 0) ptr[net->throat[t].q + 1]++;
-  }
-  for (PetscInt i = 0; i < net->npore; i++) ptr[i + 1] += ptr[i];
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    adj[ptr[net->throat[t].p] + fill[net->throat[t].p]++] = t;
-    if (net->throat[t].q >= 0) adj[ptr[net->throat[t].q] + fill[net->throat[t].q]++] = t;
-  }
+  PetscCall(pore_throats(net, &ptr, &adj));
   PetscCall(PetscMalloc2(net->npore, &drained, net->npore, &queue));
   mark_drained_brine(net, ptr, adj, drained, queue);
   /* The front at the present brine pressures, in order of the gas
@@ -218,16 +260,19 @@ PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ni
   while (h.n && h.c[0].p_needed <= net->gas_pressure && *ninvaded < max_entries) {
     const Candidate c = heap_pop(&h);
     const PetscInt  b = c.pore;
+    double          stored;
     if (net->phase[b] != PN_BRINE || !drained[b]) continue;
+    stored                 = net->Kf < PETSC_INFINITY ? net->pore_volume[b] * net->pressure[b] / net->Kf : 0;
     net->phase[b]          = PN_FILLING;
     net->fill_volume[b]    = 0;
     net->fill_capillary[b] = PetscMin(c.p_needed - net->pressure[b], body_capillary_pressure(net, b));
     net->pressure[b]       = PnFillingPressure(net, b);
     (*ninvaded)++;
     mark_drained_brine(net, ptr, adj, drained, queue); /* its brine no longer passes through it */
+    spread_brine(net, b, stored, ptr, adj, drained);   /* a held pore stores none by compression */
   }
   if (*ninvaded) net->pc_age = net->pc_reuse_max;
-  PetscCall(PetscFree3(ptr, adj, fill));
+  PetscCall(PetscFree2(ptr, adj));
   PetscCall(PetscFree2(drained, queue));
   PetscCall(PetscFree(h.c));
   PetscFunctionReturn(0);
@@ -235,20 +280,11 @@ PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ni
 
 PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
 {
-  PetscBool changed = PETSC_FALSE, *exit;
+  PetscBool changed = PETSC_FALSE, *drained = NULL;
+  PetscInt *ptr = NULL, *adj = NULL, *queue = NULL;
   double    V;
 
   PetscFunctionBeginUser;
-  PetscCall(PetscCalloc1(net->npore + 1, &exit));
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnThroat *th = &net->throat[t];
-    if (PnFlowConductance(net, t) == 0) continue;
-    if (th->q < 0) exit[th->p] = exit[th->p] || net->bc_type[-1 - th->q] == PN_BC_PRESSURE;
-    else {
-      exit[th->p] = exit[th->p] || net->phase[th->q] == PN_BRINE;
-      exit[th->q] = exit[th->q] || net->phase[th->p] == PN_BRINE;
-    }
-  }
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
     const double    g  = PnFlowConductance(net, t);
@@ -264,23 +300,48 @@ PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
     }
     if (net->phase[th->p] == PN_FILLING) net->fill_volume[th->p] += q * dt;
   }
-  /* Emptied: gas. Brine pushed back past the throat, or its brine cut off
-   * from any brine pore or held side by the gas and the other filling
-   * pores around it (trapped after all): the membrane retreats and the
-   * pore is brine again. */
+  /* Emptied of the brine the flow counts in it (its volume at this step):
+   * gas; the last step pushed out up to one step's flow more than it
+   * held, which its neighbours take back. Brine pushed back past the
+   * throat: the membrane retreats, the pore is brine again, and the brine
+   * beyond its volume goes on to its neighbours. */
   for (PetscInt i = 0; i < net->npore; i++) {
-    if (net->phase[i] != PN_FILLING) continue;
-    if (net->fill_volume[i] >= net->pore_volume[i]) net->phase[i] = PN_GAS, changed = PETSC_TRUE;
-    else if (net->fill_volume[i] < 0 || !exit[i]) net->phase[i] = PN_BRINE, changed = PETSC_TRUE;
-    if (net->phase[i] != PN_FILLING) net->fill_volume[i] = 0;
+    double dv;
+    if (net->phase[i] != PN_FILLING || (net->fill_volume[i] < net->volume_prev[i] && net->fill_volume[i] >= 0)) continue;
+    if (!ptr) {
+      PetscCall(pore_throats(net, &ptr, &adj));
+      PetscCall(PetscMalloc2(net->npore, &drained, net->npore, &queue));
+    }
+    dv = net->fill_volume[i] >= net->volume_prev[i] ? net->volume_prev[i] - net->fill_volume[i]
+                                                     : -net->fill_volume[i] - (net->Kf < PETSC_INFINITY ? net->pore_volume[i] * net->pressure[i] / net->Kf : 0);
+    net->phase[i]       = net->fill_volume[i] >= net->volume_prev[i] ? PN_GAS : PN_BRINE;
+    net->fill_volume[i] = 0;
+    mark_drained_brine(net, ptr, adj, drained, queue);
+    spread_brine(net, i, dv, ptr, adj, drained);
+    changed = PETSC_TRUE;
   }
-  PetscCall(PetscFree(exit));
+  PetscCall(PetscFree2(ptr, adj));
+  PetscCall(PetscFree2(drained, queue));
   if (changed) net->pc_age = net->pc_reuse_max;
   if (net->gas_amount >= 0) {
     PetscCall(PnNetworkGetGasVolume(net, &V));
     net->gas_pressure = net->gas_amount / V;
   }
   hold_gas_pressure(net, net->gas_pressure);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetBrineVolume(PnNetwork net, double *volume, double *outflow)
+{
+  const PetscBool compressible = net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  *volume = 0;
+  for (PetscInt i = 0; net->setup && i < net->npore; i++) {
+    if (net->phase[i] == PN_BRINE) *volume += net->volume_prev[i] + (compressible ? net->pore_volume[i] * net->pressure[i] / net->Kf : 0);
+    else if (net->phase[i] == PN_FILLING) *volume += net->volume_prev[i] - net->fill_volume[i];
+  }
+  *outflow = net->brine_outflow;
   PetscFunctionReturn(0);
 }
 

@@ -8,7 +8,9 @@
 # breakthrough, entered (pores the membrane entered, counting re-entries),
 # and the mode of invasion: bonds_per_pore, displacement_over_d (mean grain
 # displacement less the sample's drift, over the mean diameter) and
-# bond_opened_fraction (gas-region throats opened by a broken bond).
+# bond_opened_fraction (gas-region throats opened by a broken bond), and
+# brine_balance (largest change of the brine in and out of the network
+# over the gas volume: mass conservation).
 #   cases/gas_fracture/run.sh [dempore options, e.g. -dem_sigma_h 1e5 -dem_seed 2]
 source "$(dirname "$0")/../dempore_case.sh"
 "$dempore" -options_file "$here/case.opts" -dempore_out "$out" "$@" >"$out/run.log" 2>&1 || { tail -20 "$out/run.log"; exit 1; }

@@ -36,9 +36,14 @@ set_tests_properties(dempore_lost_grain PROPERTIES TIMEOUT 300)
 # Gas-driven fracture under sigma_h = sigma_v / 2 (cases/gas_fracture,
 # seed 1): the invaded region grows vertical and long. The issue's bounds
 # for one realisation: major axis within 20 degrees of vertical, aspect
-# ratio at least 2 (measured 11.6 degrees and 2.8).
+# ratio at least 2 (measured 11.6 degrees and 2.8). And brine mass: the
+# brine in the network plus what has left it stays what it was, over the
+# gas volume, to 2.4e-5 measured (the solver's tolerance does not move
+# it: the storage term V^(n+1) dp / K_f of moving pores is not the change
+# of V p / K_f, a difference of order p / K_f = 5e-5 of the pore volume
+# change); the bound is 1e-3.
 add_test(NAME dempore_gas_fracture COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore>
-         "axis_angle_deg<20 aspect_ratio>2 invaded_pores>10" -- -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts)
+         "axis_angle_deg<20 aspect_ratio>2 invaded_pores>10 brine_balance<1e-3" -- -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts)
 set_tests_properties(dempore_gas_fracture PROPERTIES TIMEOUT 300)
 
 # The gas-invasion pattern against the coupling interval (5 and 20 steps).
@@ -55,10 +60,9 @@ set_tests_properties(dempore_gas_ranks PROPERTIES TIMEOUT 300)
 # (capillary invasion: the gas percolates to the drained top through
 # unbonded throats, which ends the run; measured no broken bond, none of
 # the gas throats opened by one) and 2.9 at d = 20 um (fracturing:
-# measured 3.3 bonds per invaded pore, 16 % of the gas throats opened by
+# measured 2.0 bonds per invaded pore, 17.5 % of the gas throats opened by
 # broken bonds). The bounds sit between the two modes, at least 3 times
-# from the fine measurements; at a coupling interval of 10 the coarse
-# sample broke 0.028 bonds per invaded pore.
+# from the fine measurements.
 set(GAS_CAPILLARY -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts -porenet_entry_law young-laplace-virtual -bond_fraction 0.5 -coupler_steps 400000)
 add_test(NAME dempore_gas_coarse_capillary COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore>
          "bonds_per_pore<0.1 bond_opened_fraction<0.02 breakthrough>1 invaded_pores>100" -- ${GAS_CAPILLARY} -dem_rmin 4e-4 -dem_rmax 6e-4 -gas_rate 3e-8)

@@ -206,8 +206,9 @@ static PetscInt count_phase(PnNetwork net, PnPhase phase)
 }
 
 /* Transient steps of dt, and after each step that began and ended with no
- * pore filling (its pressures are those of the present phases) a burst of
- * at most max_entries pores, until a burst enters nothing. */
+ * pore filling, and one more (the brine then at rest in the present
+ * phases), a burst of at most max_entries pores, until a burst enters
+ * nothing. */
 static PetscErrorCode invade_to_rest(PnNetwork net, PetscInt max_entries, double dt)
 {
   for (int k = 0; k < 100000; k++) {
@@ -215,6 +216,7 @@ static PetscErrorCode invade_to_rest(PnNetwork net, PetscInt max_entries, double
     PetscInt       n;
     PetscCall(PnNetworkSolveTransient(net, dt));
     if (filling || count_phase(net, PN_FILLING)) continue; /* a burst sees the brine at rest */
+    PetscCall(PnNetworkSolveTransient(net, dt));          /* ... after the last emptied pore's neighbours took back its overshoot */
     PetscCall(PnNetworkInvade(net, max_entries, &n));
     if (!n) return 0;
   }
@@ -346,13 +348,15 @@ static void ideal_gas_fills_what_it_holds(void **state)
  * pore empties, the gas gained is the brine that left the filling pores,
  * which leaves through the held sides less what compression keeps:
  * outflow dt + sum V / K_f dp = gain in gas volume, to the solver's
- * tolerance. */
+ * tolerance. Then over many steps in which pores empty (and the last step
+ * of each pushes out more than it held): the brine in the network plus
+ * what has left stays what it was. */
 static void invasion_conserves_brine(void **state)
 {
   PnPack       pack;
   PnNetwork    net;
-  double       out = 0, stored = 0, *p_old, V0, V1;
-  PetscInt     n;
+  double       out = 0, stored = 0, *p_old, V0, V1, W0, O0, W, O, worst = 0;
+  PetscInt     n, emptied = 0;
   const double dt = 1e-7, K = 2.2e9;
   (void)state;
   OK(PnPackRandom(500, 0.5e-4, 1e-4, 0.72, 4, 0.02, &pack));
@@ -365,6 +369,7 @@ static void invasion_conserves_brine(void **state)
   OK(PetscMalloc1(net->npore, &p_old));
   OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
   OK(PnNetworkSetGasPressure(net, 3e4));
+  OK(PnNetworkGetBrineVolume(net, &W0, &O0));
   OK(PnNetworkInvade(net, PETSC_MAX_INT, &n));
   assert_true(n > 0);
   OK(PnNetworkGetGasVolume(net, &V0));
@@ -383,6 +388,19 @@ static void invasion_conserves_brine(void **state)
                 fabs(out + stored - (V1 - V0)) / (V1 - V0));
   assert_true(V1 > V0);
   assert_true(fabs(out + stored - (V1 - V0)) < 1e-6 * (V1 - V0));
+  OK(KSPSetTolerances(net->ksp, 1e-12, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT)); /* the balance holds to the solver's tolerance */
+  for (int k = 0; k < 400; k++) {
+    const PetscInt gas = count_phase(net, PN_GAS);
+    OK(PnNetworkInvade(net, PETSC_MAX_INT, &n));
+    OK(PnNetworkSolveTransient(net, 1e-5));
+    emptied += count_phase(net, PN_GAS) - gas;
+    OK(PnNetworkGetBrineVolume(net, &W, &O));
+    OK(PnNetworkGetGasVolume(net, &V1));
+    worst = PetscMax(worst, fabs(W + O - W0 - O0) / V1);
+  }
+  print_message("400 steps of 1e-5 s, %" PetscInt_FMT " pores emptied: brine in the network plus out of it changed by at most %.2e of the gas volume\n", emptied, worst);
+  assert_true(emptied > 10);
+  assert_true(worst < 1e-6);
   OK(PetscFree(p_old));
   OK(PnNetworkDestroy(&net));
   OK(PnPackFree(&pack));
