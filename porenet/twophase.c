@@ -137,15 +137,20 @@ static Candidate heap_pop(Heap *h)
   return top;
 }
 
+/* Brine volume pore i holds by compression at its pressure, V p / K_f. */
+static double stored_by_compression(PnNetwork net, PetscInt i)
+{
+  return net->Kf < PETSC_INFINITY ? net->pore_volume[i] * net->pressure[i] / net->Kf : 0;
+}
+
 /* The throats of every pore: those of pore i are adj[ptr[i] .. ptr[i+1]). */
 static PetscErrorCode pore_throats(PnNetwork net, PetscInt **ptr_out, PetscInt **adj_out)
 {
   PetscInt *ptr, *adj, *fill;
 
   PetscFunctionBeginUser;
-  PetscCall(PetscMalloc2(net->npore + 1, &ptr, 2 * net->nthroat + 1, &adj));
+  PetscCall(PetscCalloc2(net->npore + 1, &ptr, 2 * net->nthroat + 1, &adj));
   PetscCall(PetscCalloc1(net->npore + 1, &fill));
-  PetscCall(PetscArrayzero(ptr, net->npore + 1));
   for (PetscInt t = 0; t < net->nthroat; t++) {
     ptr[net->throat[t].p + 1]++;
     if (net->throat[t].q >= 0) ptr[net->throat[t].q + 1]++;
@@ -262,7 +267,7 @@ PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ni
     const PetscInt  b = c.pore;
     double          stored;
     if (net->phase[b] != PN_BRINE || !drained[b]) continue;
-    stored                 = net->Kf < PETSC_INFINITY ? net->pore_volume[b] * net->pressure[b] / net->Kf : 0;
+    stored                 = stored_by_compression(net, b);
     net->phase[b]          = PN_FILLING;
     net->fill_volume[b]    = 0;
     net->fill_capillary[b] = PetscMin(c.p_needed - net->pressure[b], body_capillary_pressure(net, b));
@@ -313,7 +318,7 @@ PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
       PetscCall(PetscMalloc2(net->npore, &drained, net->npore, &queue));
     }
     dv = net->fill_volume[i] >= net->volume_prev[i] ? net->volume_prev[i] - net->fill_volume[i]
-                                                     : -net->fill_volume[i] - (net->Kf < PETSC_INFINITY ? net->pore_volume[i] * net->pressure[i] / net->Kf : 0);
+                                                     : -net->fill_volume[i] - stored_by_compression(net, i);
     net->phase[i]       = net->fill_volume[i] >= net->volume_prev[i] ? PN_GAS : PN_BRINE;
     net->fill_volume[i] = 0;
     mark_drained_brine(net, ptr, adj, drained, queue);
@@ -333,12 +338,10 @@ PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
 
 PetscErrorCode PnNetworkGetBrineVolume(PnNetwork net, double *volume, double *outflow)
 {
-  const PetscBool compressible = net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
-
   PetscFunctionBeginUser;
   *volume = 0;
   for (PetscInt i = 0; net->setup && i < net->npore; i++) {
-    if (net->phase[i] == PN_BRINE) *volume += net->volume_prev[i] + (compressible ? net->pore_volume[i] * net->pressure[i] / net->Kf : 0);
+    if (net->phase[i] == PN_BRINE) *volume += net->volume_prev[i] + stored_by_compression(net, i);
     else if (net->phase[i] == PN_FILLING) *volume += net->volume_prev[i] - net->fill_volume[i];
   }
   *outflow = net->brine_outflow;

@@ -32,6 +32,21 @@ def draw_frame(ax, f, name, scale=1e3):
     return g
 
 
+def scene_result(run_dir):
+    """The key=value pairs of the scene's last line in run_dir/run.log (as
+    strings), or None if the run ended without one."""
+    last = [l for l in open(f"{run_dir}/run.log") if l.startswith("axis_angle_deg=")]
+    return dict(item.split("=") for item in last[-1].split()) if last else None
+
+
+def save_figure(fig, title, png, dpi=130):
+    """Title, lay out, write and name the figure."""
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=dpi)
+    print(f"wrote {png}")
+
+
 def main(out, png):
     f = h5py.File(f"{out}/dempore.h5", "r")
     frames = sorted(f["frames"])
@@ -42,10 +57,7 @@ def main(out, png):
         ax.set_title(f"t = {g.attrs['time_s']:.3g} s, {int(g.attrs['broken_bonds'])} broken bonds", fontsize=9)
         ax.set_xlabel("x (mm)")
     np.atleast_1d(axes)[0].set_ylabel("y (mm)")
-    fig.suptitle("grains grey, broken bonds red, gas-invaded pores green", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(png, dpi=130)
-    print(f"wrote {png}")
+    save_figure(fig, "grains grey, broken bonds red, gas-invaded pores green", png)
 
 
 if __name__ == "__main__":

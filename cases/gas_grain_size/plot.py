@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "gas_fracture"))
-from plot import draw_frame  # noqa: E402
+from plot import draw_frame, save_figure, scene_result  # noqa: E402
 
 GAMMA, BETA, SIGMA_H = 0.072, 0.1, 5e4  # case.opts and porenet's defaults
 out, diameters = sys.argv[1], [float(d) for d in sys.argv[2:]]
@@ -21,11 +21,10 @@ keys = ["bonds_per_pore", "displacement_over_d", "bond_opened_fraction", "invade
 rows = []
 for d in diameters:
     tag = f"d{sys.argv[2 + diameters.index(d)]}"
-    last = [l for l in open(f"{out}/{tag}/run.log") if l.startswith("axis_angle_deg=")]
-    if not last:
+    kv = scene_result(f"{out}/{tag}")
+    if kv is None:
         print(f"d = {d:g} um: no result (see {out}/{tag}/run.log)")
         continue
-    kv = dict(item.split("=") for item in last[-1].split())
     pe = 4 * GAMMA / (BETA * d * 1e-6)
     rows.append((d, tag, pe, pe / SIGMA_H, *[float(kv[k]) for k in keys]))
 d_star = 4 * GAMMA / (BETA * SIGMA_H) * 1e6
@@ -43,10 +42,7 @@ for ax, col, label in zip(axes, (4, 5, 6), ("broken bonds per invaded pore", "me
     ax.set_title(label, fontsize=10)
     top = ax.secondary_xaxis("top", functions=(lambda x: 4 * GAMMA / (BETA * np.maximum(x, 1e-9) * 1e-6) / SIGMA_H, lambda n: 4 * GAMMA / (BETA * np.maximum(n, 1e-9) * SIGMA_H) * 1e6))
     top.set_xlabel("N = p_e / sigma_h", fontsize=8)
-fig.suptitle(f"mode of gas invasion against grain size (dashed: N = 1, d* = {d_star:.3g} um)", fontsize=10)
-fig.tight_layout()
-fig.savefig(f"{out}/order_parameters.png", dpi=130)
-print(f"wrote {out}/order_parameters.png")
+save_figure(fig, f"mode of gas invasion against grain size (dashed: N = 1, d* = {d_star:.3g} um)", f"{out}/order_parameters.png")
 
 if len(rows) >= 2:
     fig, axes = plt.subplots(1, 2, figsize=(9, 6))
@@ -56,7 +52,4 @@ if len(rows) >= 2:
         ax.set_title(f"d = {row[0]:g} um: {int(row[7])} pores invaded, {int(row[8])} bonds broken", fontsize=9)
         ax.set_xlabel("x / d")
     axes[0].set_ylabel("y / d")
-    fig.suptitle("fine grains fracture, coarse grains are invaded by capillarity (broken bonds red, gas green)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(f"{out}/end_members.png", dpi=130)
-    print(f"wrote {out}/end_members.png")
+    save_figure(fig, "fine grains fracture, coarse grains are invaded by capillarity (broken bonds red, gas green)", f"{out}/end_members.png")

@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "gas_fracture"))
-from plot import draw_frame  # noqa: E402
+from plot import draw_frame, save_figure, scene_result  # noqa: E402
 
 out, seeds = sys.argv[1], sys.argv[2:]
 states = (("5e4", "sigma_h = sigma_v / 2"), ("1e5", "sigma_h = sigma_v"))
@@ -40,11 +40,10 @@ for row, (sh, label) in enumerate(states):
     for col, seed in enumerate(seeds):
         o = f"{out}/sh{sh}_s{seed}"
         log = open(f"{o}/run.log").read()
-        last = [l for l in log.splitlines() if l.startswith("axis_angle_deg=")]
-        if not last:
+        kv = scene_result(o)
+        if kv is None:
             print(f"{label:>22} {seed:>4} failed (see {o}/run.log)")
             continue
-        kv = dict(item.split("=") for item in last[-1].split())
         f = h5py.File(f"{o}/dempore.h5", "r")
         n, ratio = orientation(f, log)
         dirs.append(n)
@@ -64,7 +63,4 @@ for row, (sh, label) in enumerate(states):
         ax.hist(np.concatenate([ang, ang + np.pi]), bins=24, color="green", alpha=0.7)  # axial data: both senses
         ax.set_yticklabels([])
         ax.set_title(f"directions from the injector, all runs\neigenvalue ratio {w[0] / w[1]:.2f}", fontsize=9, pad=18)
-fig.suptitle("gas injection under anisotropic and isotropic stress (broken bonds red, gas green)", fontsize=10)
-fig.tight_layout()
-fig.savefig(f"{out}/stress_states.png", dpi=120)
-print(f"wrote {out}/stress_states.png")
+save_figure(fig, "gas injection under anisotropic and isotropic stress (broken bonds red, gas green)", f"{out}/stress_states.png", dpi=120)

@@ -13,20 +13,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "gas_fracture"))
-from plot import draw_frame  # noqa: E402
+from plot import draw_frame, save_figure, scene_result  # noqa: E402
 
 out, strengths = sys.argv[1], sys.argv[2:]
-
-
-def result(tag):
-    last = [l for l in open(f"{out}/{tag}/run.log") if l.startswith("axis_angle_deg=")]
-    return dict(item.split("=") for item in last[-1].split()) if last else None
 
 
 keys = ["p_g_kPa", "invaded_pores", "broken_bonds", "bonds_per_pore", "bond_opened_fraction", "axis_angle_deg", "aspect_ratio", "breakthrough"]
 print(f"{'bond strength (kPa)':>20} " + " ".join(f"{k:>14}" for k in keys))
 for t in strengths:
-    kv = result(f"bond{t}")
+    kv = scene_result(f"{out}/bond{t}")
     if kv is None:
         print(f"{float(t) / 1e3:20g} failed (see {out}/bond{t}/run.log)")
         continue
@@ -37,7 +32,7 @@ for t in strengths:
 print(f"\n{'sample':>10} {'invaded':>8} {'in fine':>8} {'broken':>7} {'in fine':>8} {'breakthrough':>12}")
 fig, axes = plt.subplots(1, 2, figsize=(9, 7))
 for ax, tag in zip(axes, ("uniform", "layered")):
-    kv = result(tag)
+    kv = scene_result(f"{out}/{tag}")
     if kv is None:
         print(f"{tag:>10} failed (see {out}/{tag}/run.log)")
         continue
@@ -60,7 +55,4 @@ for ax, tag in zip(axes, ("uniform", "layered")):
     ax.set_title(f"{tag}: {int(gas.sum())} gas pores, {int(new.sum())} bonds broken", fontsize=9)
     ax.set_xlabel("x (mm)")
 axes[0].set_ylabel("y (mm)")
-fig.suptitle("gas in coarse grains (160 um) under a fine layer (40 um, above the dashed line)", fontsize=10)
-fig.tight_layout()
-fig.savefig(f"{out}/layered.png", dpi=130)
-print(f"wrote {out}/layered.png")
+save_figure(fig, "gas in coarse grains (160 um) under a fine layer (40 um, above the dashed line)", f"{out}/layered.png")

@@ -30,6 +30,23 @@ static PnNetwork two_pores(double r, double gap, PetscBool bonded, PetscInt *gas
   return net;
 }
 
+/* A random pack of n disks as a network with every side held at p_sides,
+ * under the given entry law (NULL: the default). */
+static PnNetwork random_network(PetscInt n, unsigned long seed, double p_sides, const char *law)
+{
+  PnPack    pack;
+  PnNetwork net;
+  OK(PnPackRandom(n, 0.5e-4, 1e-4, 0.72, seed, 0.02, &pack));
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
+  OK(PnNetworkSetBox(net, pack.box));
+  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, p_sides));
+  if (law) OK(PnEntryLawFind(law, &net->entry_law));
+  OK(PnNetworkSetUp(net));
+  OK(PnPackFree(&pack));
+  return net;
+}
+
 /* Raise p_gas in steps of 1e-4 from 0.9 p_e; return p_gas when the brine
  * pore was invaded (or 0 if not by p_max). */
 static double opening_pressure(PnNetwork net, double p_e, double p_max)
@@ -120,27 +137,20 @@ static void virtual_aperture_opens_touching_grains(void **state)
  * the sides held at it, loads no grain (the arcs close around each). */
 static void uniform_gas_loads_no_grain(void **state)
 {
-  PnPack    pack;
   PnNetwork net;
   double   *f, worst = 0;
   (void)state;
-  OK(PnPackRandom(500, 0.5e-4, 1e-4, 0.72, 6, 0.02, &pack));
-  OK(PnNetworkCreate(&net));
-  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
-  OK(PnNetworkSetBox(net, pack.box));
-  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 5e4));
-  OK(PnNetworkSetUp(net));
+  net = random_network(500, 6, 5e4, NULL);
   OK(PnNetworkSetGasPressure(net, 5e4));
   for (PetscInt i = 0; i < net->npore; i++) OK(PnNetworkSetPhase(net, i, PN_GAS));
   OK(PnNetworkSolveSteady(net));
-  OK(PetscMalloc1(2 * pack.n, &f));
+  OK(PetscMalloc1(2 * net->ngrain, &f));
   OK(PnNetworkComputeForces(net, f));
-  for (PetscInt i = 0; i < pack.n; i++) worst = PetscMax(worst, hypot(f[2 * i], f[2 * i + 1]));
+  for (PetscInt i = 0; i < net->ngrain; i++) worst = PetscMax(worst, hypot(f[2 * i], f[2 * i + 1]));
   print_message("uniform gas pressure: largest net force on a grain %.2g of p h r\n", worst / (5e4 * net->h * 1e-4));
   assert_true(worst < 1e-12 * 5e4 * net->h * 1e-4);
   OK(PetscFree(f));
   OK(PnNetworkDestroy(&net));
-  OK(PnPackFree(&pack));
 }
 
 /* Brine pores connected to a held side through open throats and brine
@@ -230,18 +240,11 @@ static void invasion_percolation_order(void **state)
   (void)state;
   for (unsigned long seed = 1; seed <= 4; seed++) {
     const char *law = seed <= 3 ? "young-laplace" : "young-laplace-virtual";
-    PnPack    pack;
     PnNetwork net;
     double   *pe, *p_ref, *p_at, *levels, worst = 0;
     PetscInt  injector = 0, nref, nnet = 0;
     double    best = PETSC_MAX_REAL;
-    OK(PnPackRandom(300, 0.5e-4, 1e-4, 0.72, seed, 0.02, &pack));
-    OK(PnNetworkCreate(&net));
-    OK(PnNetworkSetDisks(net, pack.n, pack.disk));
-    OK(PnNetworkSetBox(net, pack.box));
-    for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
-    OK(PnEntryLawFind(law, &net->entry_law));
-    OK(PnNetworkSetUp(net));
+    net = random_network(300, seed, 0, law);
     {
       /* the menisci are driven by 1e-6 of p_gas, below CG's tolerance
        * against the gas pores' held rows: factor instead, with
@@ -256,7 +259,7 @@ static void invasion_percolation_order(void **state)
       OK(PnNetworkSetFluid(net, 1e-3, PETSC_INFINITY));
     }
     for (PetscInt i = 0; i < net->npore; i++) {
-      const double dx = net->pore_node[2 * i] - 0.5 * (pack.box[0] + pack.box[1]), dy = net->pore_node[2 * i + 1] - 0.5 * (pack.box[2] + pack.box[3]);
+      const double dx = net->pore_node[2 * i] - 0.5 * (net->box[0] + net->box[1]), dy = net->pore_node[2 * i + 1] - 0.5 * (net->box[2] + net->box[3]);
       if (dx * dx + dy * dy < best) best = dx * dx + dy * dy, injector = i;
     }
     OK(PetscMalloc4(net->nthroat, &pe, net->npore, &p_ref, net->npore, &p_at, net->nthroat, &levels));
@@ -290,7 +293,6 @@ static void invasion_percolation_order(void **state)
     assert_true(worst < 1e-12);
     OK(PetscFree4(pe, p_ref, p_at, levels));
     OK(PnNetworkDestroy(&net));
-    OK(PnPackFree(&pack));
   }
 }
 
@@ -301,18 +303,12 @@ static void invasion_percolation_order(void **state)
  * is below p_g. */
 static void ideal_gas_fills_what_it_holds(void **state)
 {
-  PnPack    pack;
   PnNetwork net;
   PetscInt  entered = 0, gas;
   double    V, amount, worst = 0, least_front = PETSC_MAX_REAL;
   PetscBool *drained;
   (void)state;
-  OK(PnPackRandom(500, 0.5e-4, 1e-4, 0.72, 5, 0.02, &pack));
-  OK(PnNetworkCreate(&net));
-  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
-  OK(PnNetworkSetBox(net, pack.box));
-  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
-  OK(PnNetworkSetUp(net));
+  net = random_network(500, 5, 0, NULL);
   OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
   amount = 4e4 * 20 * net->pore_volume[net->npore / 2]; /* 40 kPa in about 20 pores */
   OK(PnNetworkSetGasAmount(net, amount));
@@ -341,7 +337,6 @@ static void ideal_gas_fills_what_it_holds(void **state)
   assert_true(least_front >= net->gas_pressure * (1 - 1e-3));
   OK(PetscFree(drained));
   OK(PnNetworkDestroy(&net));
-  OK(PnPackFree(&pack));
 }
 
 /* Brine mass while the membrane advances: over a step in which no filling
@@ -353,19 +348,12 @@ static void ideal_gas_fills_what_it_holds(void **state)
  * what has left stays what it was. */
 static void invasion_conserves_brine(void **state)
 {
-  PnPack       pack;
   PnNetwork    net;
   double       out = 0, stored = 0, *p_old, V0, V1, W0, O0, W, O, worst = 0;
   PetscInt     n, emptied = 0;
   const double dt = 1e-7, K = 2.2e9;
   (void)state;
-  OK(PnPackRandom(500, 0.5e-4, 1e-4, 0.72, 4, 0.02, &pack));
-  OK(PnNetworkCreate(&net));
-  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
-  OK(PnNetworkSetBox(net, pack.box));
-  OK(PnNetworkSetFluid(net, 1e-3, K));
-  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
-  OK(PnNetworkSetUp(net));
+  net = random_network(500, 4, 0, NULL); /* brine of K_f = 2.2 GPa */
   OK(PetscMalloc1(net->npore, &p_old));
   OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
   OK(PnNetworkSetGasPressure(net, 3e4));
@@ -403,7 +391,6 @@ static void invasion_conserves_brine(void **state)
   assert_true(worst < 1e-6);
   OK(PetscFree(p_old));
   OK(PnNetworkDestroy(&net));
-  OK(PnPackFree(&pack));
 }
 
 int main(int argc, char **argv)
