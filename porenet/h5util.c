@@ -50,3 +50,51 @@ PetscErrorCode PnH5WriteAttribute(hid_t loc, const char *name, hid_t type, const
   H5Sclose(space);
   PetscFunctionReturn(0);
 }
+
+PetscErrorCode PnH5DatasetSize(hid_t loc, const char *name, size_t *count)
+{
+  hid_t    set, space;
+  hssize_t n;
+
+  PetscFunctionBeginUser;
+  PetscCheck(H5Lexists(loc, name, H5P_DEFAULT) > 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "HDF5: no dataset %s", name);
+  set = H5Dopen2(loc, name, H5P_DEFAULT);
+  PN_H5CHECK(set, name);
+  space = H5Dget_space(set);
+  PN_H5CHECK(space, name);
+  n = H5Sget_simple_extent_npoints(space);
+  H5Sclose(space);
+  H5Dclose(set);
+  PN_H5CHECK(n, name);
+  *count = (size_t)n;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnH5ReadDataset(hid_t loc, const char *name, hid_t type, size_t count, void *data)
+{
+  size_t n;
+  hid_t  set;
+
+  PetscFunctionBeginUser;
+  PetscCall(PnH5DatasetSize(loc, name, &n));
+  PetscCheck(n == count, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "HDF5: dataset %s has %zu elements, expected %zu", name, n, count);
+  if (!count) PetscFunctionReturn(0);
+  set = H5Dopen2(loc, name, H5P_DEFAULT);
+  PN_H5CHECK(set, name);
+  PN_H5CHECK(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
+  H5Dclose(set);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnH5ReadScalarAttribute(hid_t loc, const char *name, double *value)
+{
+  hid_t attr;
+
+  PetscFunctionBeginUser;
+  PetscCheck(H5Aexists(loc, name) > 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "HDF5: no attribute %s", name);
+  attr = H5Aopen(loc, name, H5P_DEFAULT);
+  PN_H5CHECK(attr, name);
+  PN_H5CHECK(H5Aread(attr, H5T_NATIVE_DOUBLE, value), name);
+  H5Aclose(attr);
+  PetscFunctionReturn(0);
+}

@@ -455,9 +455,7 @@ static PetscErrorCode check_in_box(PnNetwork net, const PnDisk *disks)
   PetscFunctionReturn(0);
 }
 
-/* Topology from scratch: cells, throats, geometry arrays and matrix. */
-/* Geometry arrays, geometry and matrix pattern for the current cells. */
-static PetscErrorCode finish_topology(PnNetwork net, PetscBool keep_pc)
+PetscErrorCode PnNetworkFinishTopology(PnNetwork net, PetscBool keep_pc)
 {
   PetscFunctionBeginUser;
   PetscCall(free_geometry(net));
@@ -469,6 +467,7 @@ static PetscErrorCode finish_topology(PnNetwork net, PetscBool keep_pc)
   PetscFunctionReturn(0);
 }
 
+/* Topology from scratch: cells, throats, geometry arrays and matrix. */
 static PetscErrorCode build_topology(PnNetwork net)
 {
   PetscInt removed;
@@ -481,16 +480,16 @@ static PetscErrorCode build_topology(PnNetwork net)
   PetscCall(peel_hull(net, &removed));
   if (removed) PetscCall(PnNetworkBuildThroats(net));
   PetscCall(PetscLogEventEnd(PN_EVENT_TRIANGULATE, 0, 0, 0, 0));
-  PetscCall(finish_topology(net, PETSC_FALSE));
+  PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode PnNetworkSetUp(PnNetwork net)
+PetscErrorCode PnNetworkSetUpInputs(PnNetwork net)
 {
   double rsum = 0;
 
   PetscFunctionBeginUser;
-  PetscCheck(!net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "PnNetworkSetUp() called twice");
+  PetscCheck(!net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "the network is set up already");
   PetscCheck(net->ngrain >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "a pore needs at least three disks; the pack has %" PetscInt_FMT, net->ngrain);
   for (PetscInt i = 0; i < net->nbond; i++)
     PetscCheck(net->bond[i].b < net->ngrain, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
@@ -506,7 +505,12 @@ PetscErrorCode PnNetworkSetUp(PnNetwork net)
   if (net->h <= 0) net->h = 2 * net->r_mean; /* one mean diameter */
   net->cpar.thickness = net->h;
   net->cpar.viscosity = net->mu;
-  PetscCall(build_topology(net));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkAllocState(PnNetwork net)
+{
+  PetscFunctionBeginUser;
   PetscCall(PetscCalloc1(net->npore + 1, &net->pressure));
   PetscCall(PetscCalloc1(net->npore + 1, &net->phase)); /* all brine */
   PetscCall(PetscCalloc2(net->npore + 1, &net->fill_volume, net->npore + 1, &net->fill_capillary));
@@ -514,6 +518,15 @@ PetscErrorCode PnNetworkSetUp(PnNetwork net)
   PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
   net->have_volume_prev = PETSC_TRUE;
   net->setup            = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkSetUp(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PnNetworkSetUpInputs(net));
+  PetscCall(build_topology(net));
+  PetscCall(PnNetworkAllocState(net));
   PetscFunctionReturn(0);
 }
 
@@ -693,7 +706,7 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
     PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
     info->retriangulated = repaired ? PETSC_FALSE : PETSC_TRUE;
     PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " flips%s\n", info->flips, repaired ? "" : ", then retriangulated"));
-    if (repaired) PetscCall(finish_topology(net, PETSC_TRUE));
+    if (repaired) PetscCall(PnNetworkFinishTopology(net, PETSC_TRUE));
     else PetscCall(build_topology(net));
     PetscCall(carry_state(net, old_npore, old_ptr, old_grain, old_p, old_v, info));
     PetscCall(PetscFree2(old_ptr, old_grain));

@@ -15,6 +15,7 @@
 #ifndef PORENET_H
 #define PORENET_H
 
+#include <hdf5.h>
 #include <petscksp.h>
 
 #include "pack.h"
@@ -159,6 +160,17 @@ PetscErrorCode PnNetworkGetThroatBond(PnNetwork net, PetscInt t, PetscBool *bond
 PetscErrorCode PnNetworkGetThroatPores(PnNetwork net, PetscInt t, PetscInt *p, PetscInt *q);
 /* Whether a gas pore touches a box side (breakthrough at a drained side). */
 PetscErrorCode PnNetworkGasAtSide(PnNetwork net, PnSide side, PetscBool *reached);
+
+/* Checkpoint: what the network needs to continue a run as if unbroken
+ * (the disks and cells as the last update left them, per-pore state, the
+ * gas, boundary conditions, bond states), written under an open HDF5
+ * group. Writing one makes the next solve build a fresh preconditioner, as
+ * the restored network's first solve does, so that both continue alike. */
+PetscErrorCode PnNetworkCheckpoint(PnNetwork net, hid_t group);
+/* In place of SetDisks, SetBox, SetBoundary and SetUp: the network of a
+ * checkpoint. Options, thickness, fluid and the bond list (SetBonds) are
+ * set first, as in the run that wrote it. */
+PetscErrorCode PnNetworkSetUpFromCheckpoint(PnNetwork net, hid_t group);
 
 /* HDF5 file with grains, pores, throats and pressures, plus an XDMF
  * sidecar (path with .xmf) for ParaView. */

@@ -101,6 +101,13 @@ PetscErrorCode PnNetworkFreeTopology(PnNetwork net);
 PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst);
 PetscErrorCode PnNetworkPowerTestThroat(PnNetwork net, PetscInt t, double *violation);
 PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscInt *nflips);
+/* network.c: the stages of PnNetworkSetUp, shared with the checkpoint's
+ * set-up: inputs checked (box, mean radius, thickness); geometry arrays,
+ * geometry and matrix pattern of the present cells; per-pore state of a
+ * new network (all brine at 0). */
+PetscErrorCode PnNetworkSetUpInputs(PnNetwork net);
+PetscErrorCode PnNetworkFinishTopology(PnNetwork net, PetscBool keep_pc);
+PetscErrorCode PnNetworkAllocState(PnNetwork net);
 /* geometry.c */
 PetscErrorCode PnNetworkComputeGeometry(PnNetwork net);
 PetscErrorCode PnNetworkRefreshConductances(PnNetwork net);

@@ -1,7 +1,8 @@
 /* Two fluids in porenet: a single throat opens at its Young-Laplace entry
  * pressure, an intact bond never lets gas through, and on rigid random
  * networks the invasion follows invasion percolation, checked against a
- * separate sequential implementation written here. */
+ * separate sequential implementation written here; a checkpointed
+ * network continues exactly as the one that wrote it. */
 #include <math.h>
 
 #include "testutil.h"
@@ -393,6 +394,76 @@ static void invasion_conserves_brine(void **state)
   OK(PnNetworkDestroy(&net));
 }
 
+/* The disks of a network stirred at step k: every disk on its own small
+ * circle (a fifth of the smallest radius), so cells flip as they go. */
+static void stirred_disks(const PnDisk *d0, PetscInt n, int k, PnDisk *d)
+{
+  for (PetscInt i = 0; i < n; i++) {
+    const double a = 0.3 * k + i, s = 0.2 * 0.5e-4 * sin(0.05 * k);
+    d[i] = (PnDisk){d0[i].x + s * cos(a), d0[i].y + s * sin(a), d0[i].r};
+  }
+}
+
+/* One step of an invading, moving network. */
+static void invade_step(PnNetwork net, const PnDisk *d0, int k, PnDisk *d)
+{
+  PetscInt n;
+  stirred_disks(d0, net->ngrain, k, d);
+  OK(PnNetworkUpdate(net, d, NULL));
+  OK(PnNetworkInvade(net, PETSC_MAX_INT, &n));
+  OK(PnNetworkSolveTransient(net, 1e-4));
+}
+
+/* A network restored from a checkpoint continues exactly as the one that
+ * wrote it: same pores in the same order, the same pressures and phases
+ * to the last bit, while the disks move and the gas invades. */
+static void checkpoint_continues_identically(void **state)
+{
+  PnNetwork net = random_network(500, 4, 0, NULL), copy;
+  PnDisk   *d0, *d;
+  hid_t     fapl, file, g;
+  PetscInt  flips = 0;
+  (void)state;
+  OK(PetscMalloc2(net->ngrain, &d0, net->ngrain, &d));
+  OK(PetscArraycpy(d0, net->grain, net->ngrain));
+  OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
+  OK(PnNetworkSetGasPressure(net, 5e4));
+  for (int k = 1; k <= 20; k++) invade_step(net, d0, k, d);
+  fapl = H5Pcreate(H5P_FILE_ACCESS);
+  assert_true(H5Pset_fapl_core(fapl, 1 << 20, 0) >= 0); /* in memory */
+  file = H5Fcreate("checkpoint.h5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  g    = H5Gcreate2(file, "network", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  OK(PnNetworkCheckpoint(net, g));
+  OK(PnNetworkCreate(&copy));
+  OK(PnNetworkSetUpFromCheckpoint(copy, g));
+  H5Gclose(g);
+  H5Fclose(file);
+  H5Pclose(fapl);
+  for (int k = 21; k <= 60; k++) {
+    PnUpdateInfo info;
+    invade_step(net, d0, k, d);
+    OK(PnNetworkUpdate(copy, d, &info));
+    flips += info.flips;
+    {
+      PetscInt n;
+      OK(PnNetworkInvade(copy, PETSC_MAX_INT, &n));
+      OK(PnNetworkSolveTransient(copy, 1e-4));
+    }
+    assert_int_equal(copy->npore, net->npore);
+    assert_memory_equal(copy->cell_grain, net->cell_grain, sizeof(PetscInt) * (size_t)net->ncorner);
+    assert_memory_equal(copy->pressure, net->pressure, sizeof(double) * (size_t)net->npore);
+    assert_memory_equal(copy->phase, net->phase, sizeof(PnPhase) * (size_t)net->npore);
+    assert_true(copy->gas_pressure == net->gas_pressure && copy->brine_outflow == net->brine_outflow);
+  }
+  print_message("40 steps after the checkpoint (%" PetscInt_FMT " flips, %" PetscInt_FMT " pores gas or filling): pressures and phases identical\n", flips,
+                net->npore - count_phase(net, PN_BRINE));
+  assert_true(flips > 0);
+  assert_true(count_phase(net, PN_BRINE) < net->npore - 5);
+  OK(PetscFree2(d0, d));
+  OK(PnNetworkDestroy(&copy));
+  OK(PnNetworkDestroy(&net));
+}
+
 int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {
@@ -404,6 +475,7 @@ int main(int argc, char **argv)
     cmocka_unit_test(invasion_percolation_order),
     cmocka_unit_test(ideal_gas_fills_what_it_holds),
     cmocka_unit_test(invasion_conserves_brine),
+    cmocka_unit_test(checkpoint_continues_identically),
   };
   return RUN(tests);
 }
