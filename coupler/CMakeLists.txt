@@ -3,7 +3,7 @@ enable_language(CXX)
 find_path(LIGGGHTS_INCLUDE_DIR library.h PATH_SUFFIXES liggghts REQUIRED)
 find_library(LIGGGHTS_LIBRARY liggghts REQUIRED)
 
-add_library(coupler coupler.c output.c bond.c bond_linear_brittle.c walls.c theory.c scene.c scene_util.c scene_uniaxial_flow.c scene_terzaghi.c scene_hold.c scene_gas_injection.c liggghts_bridge.cpp)
+add_library(coupler coupler.c checkpoint.c output.c bond.c bond_linear_brittle.c walls.c theory.c scene.c scene_util.c scene_uniaxial_flow.c scene_terzaghi.c scene_hold.c scene_gas_injection.c liggghts_bridge.cpp)
 target_include_directories(coupler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # LIGGGHTS headers as system headers: their warnings are not ours.
 target_include_directories(coupler SYSTEM PRIVATE ${LIGGGHTS_INCLUDE_DIR})

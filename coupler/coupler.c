@@ -159,6 +159,10 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(PetscOptionsInt("-coupler_interval", "DEM steps per coupling interval", NULL, dp->interval, &dp->interval, NULL));
   PetscCall(PetscOptionsInt("-coupler_report", "DEM steps per progress line and output frame", NULL, dp->report_steps, &dp->report_steps, NULL));
   PetscCall(PetscOptionsInt("-coupler_steps", "DEM steps of the scene", NULL, dp->scene_steps, &dp->scene_steps, NULL));
+  PetscCall(PetscOptionsInt("-dempore_checkpoint", "Write a checkpoint every this many DEM steps of the scene (a multiple of -coupler_report; 0: none) as -dempore_out/checkpoint_<step>.h5 and .restart",
+                            NULL, dp->checkpoint_steps, &dp->checkpoint_steps, &dp->checkpoint_given));
+  PetscCall(PetscOptionsString("-dempore_restart", "Continue the run of this checkpoint (.h5) with the same options, appending to -dempore_out/dempore.h5; it takes checkpoints as that run did unless -dempore_checkpoint is given", NULL, dp->restart, dp->restart,
+                               sizeof(dp->restart), NULL));
   PetscOptionsEnd();
 
   PetscCheck(dp->ngrain >= 2, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_grains %" PetscInt_FMT ": need at least 2", dp->ngrain);
@@ -173,6 +177,8 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
              dp->sigma_h);
   PetscCheck(dp->interval >= 1 && dp->report_steps >= 1 && dp->scene_steps >= 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE,
              "-coupler_interval, -coupler_report must be >= 1 and -coupler_steps >= 0");
+  PetscCheck(dp->checkpoint_steps >= 0 && dp->checkpoint_steps % dp->report_steps == 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE,
+             "-dempore_checkpoint %" PetscInt_FMT " must be a multiple of -coupler_report %" PetscInt_FMT " (checkpoints are taken at reports)", dp->checkpoint_steps, dp->report_steps);
   PetscCheck(dp->youngs > 0 && dp->density > 0 && dp->mass_scaling >= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_youngs and -dem_density must be positive, -dem_mass_scaling at least 1");
   {
     const double rmean = 0.5 * (dp->rmin + dp->rmax), G = dp->youngs / (2 * (1 + dp->poisson));
@@ -215,6 +221,8 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(DpSceneFind(dp->scene_name, &dp->scene));
   PetscCall(PetscCalloc(dp->scene->ctx_size ? dp->scene->ctx_size : 1, &dp->scene_ctx));
   if (dp->scene->set_from_options) PetscCall(dp->scene->set_from_options(dp, dp->scene_ctx));
+  PetscCheck(!(dp->checkpoint_steps || dp->restart[0]) || (dp->scene->checkpoint && dp->scene->restore), dp->comm, PETSC_ERR_SUP,
+             "scene %s cannot be checkpointed or restarted (-dempore_checkpoint, -dempore_restart)", dp->scene_name);
   {
     PetscBool help;
     PetscCall(PetscOptionsHasHelp(NULL, &help));
@@ -304,7 +312,7 @@ PetscErrorCode DpCouplerGatherGrains(DpCoupler dp, double *xy)
 
 /* The bonds as porenet sees them: the list once, before set-up; then
  * their intact flags every coupling. */
-static PetscErrorCode network_bonds(DpCoupler dp, PetscBool first)
+PetscErrorCode DpCouplerNetworkBonds(DpCoupler dp, PetscBool first)
 {
   PetscFunctionBeginUser;
   if (!dp->nbond) PetscFunctionReturn(0);
@@ -333,12 +341,12 @@ static PetscErrorCode couple(DpCoupler dp, PetscBool first)
     PetscCall(PnNetworkSetBox(dp->net, dp->walls.pos));
     if (first) {
       PetscCall(PnNetworkSetDisks(dp->net, dp->ngrain, dp->disk));
-      PetscCall(network_bonds(dp, PETSC_TRUE));
+      PetscCall(DpCouplerNetworkBonds(dp, PETSC_TRUE));
       PetscCall(PnNetworkSetUp(dp->net));
     } else {
       PetscInt its;
       PetscCall(PnNetworkUpdate(dp->net, dp->disk, NULL));
-      PetscCall(network_bonds(dp, PETSC_FALSE));
+      PetscCall(DpCouplerNetworkBonds(dp, PETSC_FALSE));
       if (dp->scene->before_solve) PetscCall(dp->scene->before_solve(dp, dp->scene_ctx));
       PetscCall(PnNetworkSolveTransient(dp->net, dp->interval * dp->dt));
       PetscCall(PnNetworkGetSolveInfo(dp->net, &its, NULL));
@@ -425,7 +433,7 @@ static void step_callback(void *ctx, long ntimestep, double **fext)
 /* ------------------------------------------------------------------------ */
 /* LIGGGHTS                                                                  */
 
-static PetscErrorCode command(DpCoupler dp, const char *fmt, ...)
+PetscErrorCode DpCouplerCommand(DpCoupler dp, const char *fmt, ...)
 {
   char    cmd[2 * PETSC_MAX_PATH_LEN];
   va_list ap;
@@ -446,7 +454,10 @@ PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n)
   if (n <= 0) PetscFunctionReturn(0);
   PetscCall(PetscTime(&t0));
   PetscCall(PetscLogEventBegin(DP_EVENT_DEM, 0, 0, 0, 0));
-  PetscCall(command(dp, "run %" PetscInt_FMT " pre no post no", n));
+  /* "pre no" keeps LIGGGHTS's neighbour lists across our runs; after
+   * write_restart (which migrates atoms) or read_restart it must set up. */
+  PetscCall(DpCouplerCommand(dp, "run %" PetscInt_FMT " pre %s post no", n, dp->full_setup ? "yes" : "no"));
+  dp->full_setup = PETSC_FALSE;
   PetscCall(PetscLogEventEnd(DP_EVENT_DEM, 0, 0, 0, 0));
   PetscCall(PetscTime(&t1));
   dp->timers.total += t1 - t0;
@@ -510,7 +521,7 @@ static PetscErrorCode write_data_file(DpCoupler dp, const PnPack *pack, const ch
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode open_liggghts(DpCoupler dp, const char *datafile)
+PetscErrorCode DpCouplerOpenLiggghts(DpCoupler dp, const char *read_command, const char *datafile)
 {
   char  logfile[PETSC_MAX_PATH_LEN], input[PETSC_MAX_PATH_LEN];
   char *argv[] = {(char *)"dempore", (char *)"-screen", (char *)"none", (char *)"-log", logfile};
@@ -529,13 +540,14 @@ static PetscErrorCode open_liggghts(DpCoupler dp, const char *datafile)
   }
   liggghts_running = 1;
   lammps_open(5, argv, dp->comm, &dp->lmp);
-  PetscCall(command(dp, "variable datafile string %s", datafile));
-  PetscCall(command(dp, "variable youngs equal %.17g", dp->youngs));
-  PetscCall(command(dp, "variable poisson equal %.17g", dp->poisson));
-  PetscCall(command(dp, "variable restitution equal %.17g", dp->restitution));
-  PetscCall(command(dp, "variable friction equal %.17g", dp->friction));
-  PetscCall(command(dp, "variable dt equal %.17g", dp->dt));
-  PetscCall(command(dp, "variable skin equal %.17g", 0.2 * dp->rlarge));
+  PetscCall(DpCouplerCommand(dp, "variable read string %s", read_command));
+  PetscCall(DpCouplerCommand(dp, "variable datafile string %s", datafile));
+  PetscCall(DpCouplerCommand(dp, "variable youngs equal %.17g", dp->youngs));
+  PetscCall(DpCouplerCommand(dp, "variable poisson equal %.17g", dp->poisson));
+  PetscCall(DpCouplerCommand(dp, "variable restitution equal %.17g", dp->restitution));
+  PetscCall(DpCouplerCommand(dp, "variable friction equal %.17g", dp->friction));
+  PetscCall(DpCouplerCommand(dp, "variable dt equal %.17g", dp->dt));
+  PetscCall(DpCouplerCommand(dp, "variable skin equal %.17g", 0.2 * dp->rlarge));
   lammps_file(dp->lmp, input);
   rc = lb_set_callback(dp->lmp, "coupler", step_callback, dp);
   PetscCheck(rc == 0, dp->comm, PETSC_ERR_ARG_WRONG, "%s must define `fix coupler all external pf/callback 1 1` (error %d)", input, rc);
@@ -570,6 +582,10 @@ PetscErrorCode DpCouplerPrepare(DpCoupler dp)
   const PetscInt chunk = 2000;
 
   PetscFunctionBeginUser;
+  if (dp->restart[0]) {
+    PetscCall(DpCheckpointRead(dp));
+    PetscFunctionReturn(0);
+  }
   PetscCall(PetscSNPrintf(datafile, sizeof(datafile), "%s/grains.data", dp->outdir));
   if (dp->rank == 0) {
     PetscCall(PetscMkdir(dp->outdir));
@@ -595,7 +611,7 @@ PetscErrorCode DpCouplerPrepare(DpCoupler dp)
 
   PetscCall(PetscPrintf(dp->comm, "dempore: %" PetscInt_FMT " grains, r %g-%g mm, h %g mm, E %g Pa, dt %g s, %d rank(s); LIGGGHTS log in %s/liggghts.log\n", dp->ngrain,
                         1e3 * dp->rmin, 1e3 * dp->rmax, 1e3 * dp->thickness, dp->youngs, dp->dt, dp->size, dp->outdir));
-  PetscCall(open_liggghts(dp, datafile));
+  PetscCall(DpCouplerOpenLiggghts(dp, "read_data", datafile));
 
   /* Compaction: all four walls stress-controlled to the confining stresses. */
   dp->walls = (DpWalls){.stiffness = dp->wall_stiffness, .damping = dp->damping, .thickness = dp->thickness};
@@ -672,18 +688,24 @@ double DpCouplerSceneTime(DpCoupler dp)
 
 PetscErrorCode DpCouplerRun(DpCoupler dp)
 {
-  PetscInt       done = 0;
-  DpTimers       t0;
+  PetscInt done = 0;
+  DpTimers t0;
 
   PetscFunctionBeginUser;
-  dp->scene_step0 = dp->step;
-  PetscCall(DpOutputOpen(dp));
-  PetscCall(dp->scene->start(dp, dp->scene_ctx));
-  PetscCall(DpOutputFrame(dp));
+  if (dp->restart[0]) {
+    PetscCall(DpOutputOpen(dp));
+    PetscCall(DpCheckpointRestoreRun(dp));
+    done = dp->restart_done;
+  } else {
+    dp->scene_step0 = dp->step;
+    PetscCall(DpOutputOpen(dp));
+    PetscCall(dp->scene->start(dp, dp->scene_ctx));
+    PetscCall(DpOutputFrame(dp));
+  }
   t0 = dp->timers;
   while (done < dp->scene_steps && !dp->stop) {
     const PetscInt n = PetscMin(dp->report_steps, dp->scene_steps - done);
-    PetscInt       couplings = dp->timers.couplings - t0.couplings;
+    PetscInt       couplings;
     PetscCall(DpCouplerRunSteps(dp, n));
     done += n;
     couplings = dp->timers.couplings - t0.couplings;
@@ -694,6 +716,7 @@ PetscErrorCode DpCouplerRun(DpCoupler dp)
     if (dp->scene->report) PetscCall(dp->scene->report(dp, dp->scene_ctx));
     PetscCall(DpOutputFrame(dp));
     PetscCallMPI(MPI_Bcast(&dp->stop, 1, MPIU_BOOL, 0, dp->comm));
+    if (dp->checkpoint_steps && done % dp->checkpoint_steps == 0 && done < dp->scene_steps && !dp->stop) PetscCall(DpCheckpointWrite(dp, done));
   }
   if (dp->scene->finish) PetscCall(dp->scene->finish(dp, dp->scene_ctx));
   PetscCall(PetscPrintf(dp->comm, "dempore: wrote %s/dempore.h5 (%" PetscInt_FMT " frames; open dempore.xmf in ParaView)\n", dp->outdir, dp->nframe));

@@ -21,6 +21,10 @@ typedef struct {
   PetscErrorCode (*report)(DpCoupler dp, void *ctx);   /* every report interval */
   PetscErrorCode (*finish)(DpCoupler dp, void *ctx);   /* measured results */
   PetscErrorCode (*before_solve)(DpCoupler dp, void *ctx); /* rank 0, every coupling: after the network update, before the brine solve */
+  /* rank 0: the scene's state into a checkpoint's group, and back (after
+   * the network is restored); a scene without them cannot be restarted */
+  PetscErrorCode (*checkpoint)(DpCoupler dp, void *ctx, hid_t group);
+  PetscErrorCode (*restore)(DpCoupler dp, void *ctx, hid_t group);
 } DpScene;
 
 PetscErrorCode DpSceneFind(const char *name, const DpScene **scene);
@@ -79,6 +83,14 @@ struct _p_DpCoupler {
   const DpScene *scene;
   void          *scene_ctx;
 
+  /* checkpoints (checkpoint.c) */
+  PetscInt  checkpoint_steps; /* scene steps between checkpoints, 0: none */
+  PetscBool checkpoint_given; /* by the options (else a restart keeps the checkpoint's) */
+  char      restart[PETSC_MAX_PATH_LEN]; /* the checkpoint this run continues, or "" */
+  hid_t     restart_h5;       /* rank 0: it, open from Prepare to Run */
+  PetscInt  restart_done;     /* scene steps done at the checkpoint */
+  PetscBool full_setup;       /* the next LIGGGHTS run must set up in full (after write_restart, read_restart) */
+
   /* output (rank 0) */
   hid_t     h5;
   char      h5path[PETSC_MAX_PATH_LEN];
@@ -87,10 +99,27 @@ struct _p_DpCoupler {
   PetscInt *frame_npore;
 };
 
-/* output.c: the HDF5 time series and its XDMF sidecar. */
+/* output.c: the HDF5 time series and its XDMF sidecar. Open creates it,
+ * or on a restart reopens it and drops the frames after the checkpoint's. */
 PetscErrorCode DpOutputOpen(DpCoupler dp);
 PetscErrorCode DpOutputFrame(DpCoupler dp); /* collective */
 PetscErrorCode DpOutputClose(DpCoupler dp);
+
+/* checkpoint.c: write one (collective; done = scene steps so far); read
+ * one in place of preparing a sample (collective: LIGGGHTS opened from its
+ * restart file); restore the network and the scene from it at the start
+ * of the run. Scenes keep their plain state as a blob of their struct
+ * (a checkpoint is read by the build that wrote it). */
+PetscErrorCode DpCheckpointWrite(DpCoupler dp, PetscInt done);
+PetscErrorCode DpCheckpointRead(DpCoupler dp);
+PetscErrorCode DpCheckpointRestoreRun(DpCoupler dp);
+PetscErrorCode DpCheckpointWriteBlob(hid_t g, const char *name, const void *data, size_t size);
+PetscErrorCode DpCheckpointReadBlob(hid_t g, const char *name, void *data, size_t size);
+/* LIGGGHTS: run a command (printf-style); open the instance on a data or restart file. */
+PetscErrorCode DpCouplerCommand(DpCoupler dp, const char *fmt, ...);
+PetscErrorCode DpCouplerOpenLiggghts(DpCoupler dp, const char *read_command, const char *file);
+/* Hand the network its bonds: the list (first) or their intact flags. */
+PetscErrorCode DpCouplerNetworkBonds(DpCoupler dp, PetscBool first);
 
 /* Run n DEM steps (LIGGGHTS `run`), the callback doing the coupling. */
 PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n);

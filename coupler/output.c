@@ -22,6 +22,19 @@ PetscErrorCode DpOutputOpen(DpCoupler dp)
   PetscFunctionBeginUser;
   if (dp->rank) PetscFunctionReturn(0);
   PetscCall(PetscSNPrintf(dp->h5path, sizeof(dp->h5path), "%s/dempore.h5", dp->outdir));
+  if (dp->restart[0]) {
+    char name[32];
+    dp->h5 = H5Fopen(dp->h5path, H5F_ACC_RDWR, H5P_DEFAULT);
+    PetscCheck(dp->h5 >= 0, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN,
+               "-dempore_restart continues the time series %s, which cannot be opened: restart in the directory of the run that wrote the checkpoint, or a copy of it (-dempore_out)",
+               dp->h5path);
+    for (PetscInt i = dp->nframe;; i++) { /* frames the run wrote after its checkpoint */
+      PetscCall(PetscSNPrintf(name, sizeof(name), "frames/%06" PetscInt_FMT, i));
+      if (H5Lexists(dp->h5, name, H5P_DEFAULT) <= 0) break;
+      PN_H5CHECK(H5Ldelete(dp->h5, name, H5P_DEFAULT), "drop a frame after the checkpoint");
+    }
+    PetscFunctionReturn(0);
+  }
   dp->h5 = H5Fcreate(dp->h5path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   PN_H5CHECK(dp->h5, "create the output file");
   PetscCall(PnH5WriteScalarAttribute(dp->h5, "thickness_m", dp->thickness));

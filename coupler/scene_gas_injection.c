@@ -21,6 +21,7 @@
  * network plus what has left it, over the gas volume (mass balance). */
 #include <math.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "scene_util.h"
 
@@ -35,6 +36,11 @@ typedef struct {
   PetscBool breakthrough;
   FILE     *series;
 } GasInjection;
+
+static PetscErrorCode series_path(DpCoupler dp, char *path, size_t len)
+{
+  return PetscSNPrintf(path, len, "%s/gas_series.csv", dp->outdir);
+}
 
 static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
 {
@@ -110,6 +116,7 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
     PetscInt      npore;
     double        best = PETSC_MAX_REAL, x, y;
     char          path[PETSC_MAX_PATH_LEN];
+    PetscCall(series_path(dp, path, sizeof(path)));
     x = dp->walls.pos[PN_SIDE_XMIN] + s->at[0] * (dp->walls.pos[PN_SIDE_XMAX] - dp->walls.pos[PN_SIDE_XMIN]);
     y = dp->walls.pos[PN_SIDE_YMIN] + s->at[1] * (dp->walls.pos[PN_SIDE_YMAX] - dp->walls.pos[PN_SIDE_YMIN]);
     PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
@@ -129,7 +136,6 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
     }
     PetscCall(PetscMalloc1(2 * dp->ngrain, &s->xy0));
     for (PetscInt i = 0; i < dp->ngrain; i++) s->xy0[2 * i] = dp->disk[i].x, s->xy0[2 * i + 1] = dp->disk[i].y;
-    PetscCall(PetscSNPrintf(path, sizeof(path), "%s/gas_series.csv", dp->outdir));
     s->series = fopen(path, "w");
     PetscCheck(s->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
     fprintf(s->series, "t,p_gas,gas_pores,filling_pores,gas_volume,broken_bonds,entered\n");
@@ -282,5 +288,42 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
   PetscFunctionReturn(0);
 }
 
+/* The state is plain but for the grain centres at the start and the
+ * series file, which is cut back to where it stood at the checkpoint. */
+static PetscErrorCode checkpoint(DpCoupler dp, void *ctx, hid_t g)
+{
+  GasInjection *s = (GasInjection *)ctx;
+  double        offset;
+
+  PetscFunctionBeginUser;
+  PetscCall(DpCheckpointWriteBlob(g, "state", s, sizeof(*s)));
+  PetscCall(DpCheckpointWriteBlob(g, "xy0", s->xy0, 2 * sizeof(double) * (size_t)dp->ngrain));
+  offset = (double)ftell(s->series);
+  PetscCall(PnH5WriteScalarAttribute(g, "series_bytes", offset));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode restore(DpCoupler dp, void *ctx, hid_t g)
+{
+  GasInjection *s = (GasInjection *)ctx;
+  GasInjection  saved;
+  double        offset;
+  char          path[PETSC_MAX_PATH_LEN];
+
+  PetscFunctionBeginUser;
+  PetscCall(DpCheckpointReadBlob(g, "state", &saved, sizeof(saved)));
+  PetscCheck(saved.rate_mode == s->rate_mode && saved.rate == s->rate && saved.p_hold == s->p_hold, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP,
+             "-dempore_restart: the checkpoint's gas control (-gas_mode, -gas_rate, -gas_pressure) differs from these options");
+  *s = saved;
+  PetscCall(PetscMalloc1(2 * dp->ngrain, &s->xy0));
+  PetscCall(DpCheckpointReadBlob(g, "xy0", s->xy0, 2 * sizeof(double) * (size_t)dp->ngrain));
+  PetscCall(PnH5ReadScalarAttribute(g, "series_bytes", &offset));
+  PetscCall(series_path(dp, path, sizeof(path)));
+  PetscCheck(truncate(path, (off_t)offset) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot cut %s back to the checkpoint (%.0f bytes)", path, offset);
+  s->series = fopen(path, "a");
+  PetscCheck(s->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot append to %s", path);
+  PetscFunctionReturn(0);
+}
+
 const DpScene DpSceneGasInjection = {"gas-injection", "gas injected into the brine-saturated bonded sample: fracturing or capillary invasion", sizeof(GasInjection),
-                                     set_from_options, start, report, finish, before_solve};
+                                     set_from_options, start, report, finish, before_solve, checkpoint, restore};

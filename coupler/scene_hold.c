@@ -14,4 +14,11 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
   PetscFunctionReturn(0);
 }
 
-const DpScene DpSceneHold = {"hold", "the confined sample held, flow on, nothing else (benchmarks)", 0, NULL, start, NULL, NULL, NULL};
+/* Nothing of its own to keep. */
+static PetscErrorCode keep_nothing(DpCoupler dp, void *ctx, hid_t g)
+{
+  (void)dp, (void)ctx, (void)g;
+  return 0;
+}
+
+const DpScene DpSceneHold = {"hold", "the confined sample held, flow on, nothing else (benchmarks)", 0, NULL, start, NULL, NULL, NULL, keep_nothing, keep_nothing};

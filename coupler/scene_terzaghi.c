@@ -146,4 +146,4 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
   PetscFunctionReturn(0);
 }
 
-const DpScene DpSceneTerzaghi = {"terzaghi", "load step on a drained-top oedometer sample, against Terzaghi consolidation", sizeof(Terzaghi), set_from_options, start, report, finish, NULL};
+const DpScene DpSceneTerzaghi = {"terzaghi", "load step on a drained-top oedometer sample, against Terzaghi consolidation", sizeof(Terzaghi), set_from_options, start, report, finish, NULL, NULL, NULL};

@@ -159,4 +159,4 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
 }
 
 const DpScene DpSceneUniaxialFlow = {"uniaxial-flow", "pressure step across a confined bonded sample, against 1D diffusion", sizeof(UniaxialFlow),
-                                     set_from_options, start, report, finish, NULL};
+                                     set_from_options, start, report, finish, NULL, NULL, NULL};

@@ -50,6 +50,13 @@ set_tests_properties(dempore_gas_fracture PROPERTIES TIMEOUT 300)
 add_test(NAME dempore_gas_interval COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gas_interval.sh $<TARGET_FILE:dempore>)
 set_tests_properties(dempore_gas_interval PROPERTIES TIMEOUT 300)
 
+# A run continued from a checkpoint repeats the unbroken run bit for bit, on
+# one rank and on two.
+foreach(ranks 1 2)
+  add_test(NAME dempore_restart_np${ranks} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARGET_FILE:dempore> ${ranks})
+  set_tests_properties(dempore_restart_np${ranks} PROPERTIES TIMEOUT 300)
+endforeach()
+
 # One and two ranks invade the same pores.
 add_test(NAME dempore_gas_ranks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gas_ranks.sh $<TARGET_FILE:dempore>)
 set_tests_properties(dempore_gas_ranks PROPERTIES TIMEOUT 300)
