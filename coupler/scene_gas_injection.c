@@ -21,7 +21,6 @@
  * network plus what has left it, over the gas volume (mass balance). */
 #include <math.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "scene_util.h"
 
@@ -36,11 +35,6 @@ typedef struct {
   PetscBool breakthrough;
   FILE     *series;
 } GasInjection;
-
-static PetscErrorCode series_path(DpCoupler dp, char *path, size_t len)
-{
-  return PetscSNPrintf(path, len, "%s/gas_series.csv", dp->outdir);
-}
 
 static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
 {
@@ -116,7 +110,7 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
     PetscInt      npore;
     double        best = PETSC_MAX_REAL, x, y;
     char          path[PETSC_MAX_PATH_LEN];
-    PetscCall(series_path(dp, path, sizeof(path)));
+    PetscCall(DpOutputPath(dp, "gas_series.csv", path));
     x = dp->walls.pos[PN_SIDE_XMIN] + s->at[0] * (dp->walls.pos[PN_SIDE_XMAX] - dp->walls.pos[PN_SIDE_XMIN]);
     y = dp->walls.pos[PN_SIDE_YMIN] + s->at[1] * (dp->walls.pos[PN_SIDE_YMAX] - dp->walls.pos[PN_SIDE_YMIN]);
     PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
@@ -293,13 +287,11 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
 static PetscErrorCode checkpoint(DpCoupler dp, void *ctx, hid_t g)
 {
   GasInjection *s = (GasInjection *)ctx;
-  double        offset;
 
   PetscFunctionBeginUser;
   PetscCall(DpCheckpointWriteBlob(g, "state", s, sizeof(*s)));
   PetscCall(DpCheckpointWriteBlob(g, "xy0", s->xy0, 2 * sizeof(double) * (size_t)dp->ngrain));
-  offset = (double)ftell(s->series);
-  PetscCall(PnH5WriteScalarAttribute(g, "series_bytes", offset));
+  PetscCall(DpSeriesCheckpoint(g, "series_bytes", s->series));
   PetscFunctionReturn(0);
 }
 
@@ -307,7 +299,6 @@ static PetscErrorCode restore(DpCoupler dp, void *ctx, hid_t g)
 {
   GasInjection *s = (GasInjection *)ctx;
   GasInjection  saved;
-  double        offset;
   char          path[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBeginUser;
@@ -317,11 +308,8 @@ static PetscErrorCode restore(DpCoupler dp, void *ctx, hid_t g)
   *s = saved;
   PetscCall(PetscMalloc1(2 * dp->ngrain, &s->xy0));
   PetscCall(DpCheckpointReadBlob(g, "xy0", s->xy0, 2 * sizeof(double) * (size_t)dp->ngrain));
-  PetscCall(PnH5ReadScalarAttribute(g, "series_bytes", &offset));
-  PetscCall(series_path(dp, path, sizeof(path)));
-  PetscCheck(truncate(path, (off_t)offset) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot cut %s back to the checkpoint (%.0f bytes)", path, offset);
-  s->series = fopen(path, "a");
-  PetscCheck(s->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot append to %s", path);
+  PetscCall(DpOutputPath(dp, "gas_series.csv", path));
+  PetscCall(DpSeriesRestore(g, "series_bytes", path, &s->series));
   PetscFunctionReturn(0);
 }
 

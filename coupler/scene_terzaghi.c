@@ -68,9 +68,9 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
   s->p0                          = s->pe.alpha * s->q / (s->pe.Kv * s->pe.S); /* alpha_s = 1 */
   dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v;
   if (dp->rank == 0) {
-    PetscCall(PetscSNPrintf(path, sizeof(path), "%s/terzaghi_series.csv", dp->outdir));
+    PetscCall(DpOutputPath(dp, "terzaghi_series.csv", path));
     s->series = fopen(path, "w");
-    PetscCall(PetscSNPrintf(path, sizeof(path), "%s/terzaghi_profile.csv", dp->outdir));
+    PetscCall(DpOutputPath(dp, "terzaghi_profile.csv", path));
     s->profile = fopen(path, "w");
     PetscCheck(s->series && s->profile, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write the CSV files in %s", dp->outdir);
     fprintf(s->series, "# terzaghi: q %g Pa, H %g m, W %g m, h %g m, k %g m^2, mu %g Pa s, K_f %g Pa, K_v %g Pa, alpha %g, n %g, c_v %g m^2/s, p0 %g Pa\n", s->q, s->pe.H,
@@ -146,4 +146,17 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
   PetscFunctionReturn(0);
 }
 
-const DpScene DpSceneTerzaghi = {"terzaghi", "load step on a drained-top oedometer sample, against Terzaghi consolidation", sizeof(Terzaghi), set_from_options, start, report, finish, NULL, NULL, NULL};
+static PetscErrorCode checkpoint(DpCoupler dp, void *ctx, hid_t g)
+{
+  Terzaghi *s = (Terzaghi *)ctx;
+  (void)dp;
+  return DpPoroSceneCheckpoint(g, s, sizeof(*s), &s->rec, s->series, s->profile);
+}
+
+static PetscErrorCode restore(DpCoupler dp, void *ctx, hid_t g)
+{
+  Terzaghi *s = (Terzaghi *)ctx;
+  return DpPoroSceneRestore(dp, g, "terzaghi", s, sizeof(*s), &s->rec, &s->series, &s->profile);
+}
+
+const DpScene DpSceneTerzaghi = {"terzaghi", "load step on a drained-top oedometer sample, against Terzaghi consolidation", sizeof(Terzaghi), set_from_options, start, report, finish, NULL, checkpoint, restore};

@@ -60,9 +60,9 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
   s->area = s->pe.W * dp->thickness;
   s->qref = s->pe.k * s->p_in * s->area / (s->pe.mu * s->pe.H);
   if (dp->rank == 0) {
-    PetscCall(PetscSNPrintf(path, sizeof(path), "%s/uniaxial_series.csv", dp->outdir));
+    PetscCall(DpOutputPath(dp, "uniaxial_series.csv", path));
     s->series = fopen(path, "w");
-    PetscCall(PetscSNPrintf(path, sizeof(path), "%s/uniaxial_profile.csv", dp->outdir));
+    PetscCall(DpOutputPath(dp, "uniaxial_profile.csv", path));
     s->profile = fopen(path, "w");
     PetscCheck(s->series && s->profile, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write the CSV files in %s", dp->outdir);
     fprintf(s->series, "# uniaxial flow: p_in %g Pa, H %g m, W %g m, h %g m, k %g m^2, mu %g Pa s, K_f %g Pa, K_v %g Pa, alpha %g, n %g, c %g m^2/s\n", s->p_in, s->pe.H,
@@ -158,5 +158,18 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode checkpoint(DpCoupler dp, void *ctx, hid_t g)
+{
+  UniaxialFlow *s = (UniaxialFlow *)ctx;
+  (void)dp;
+  return DpPoroSceneCheckpoint(g, s, sizeof(*s), &s->rec, s->series, s->profile);
+}
+
+static PetscErrorCode restore(DpCoupler dp, void *ctx, hid_t g)
+{
+  UniaxialFlow *s = (UniaxialFlow *)ctx;
+  return DpPoroSceneRestore(dp, g, "uniaxial", s, sizeof(*s), &s->rec, &s->series, &s->profile);
+}
+
 const DpScene DpSceneUniaxialFlow = {"uniaxial-flow", "pressure step across a confined bonded sample, against 1D diffusion", sizeof(UniaxialFlow),
-                                     set_from_options, start, report, finish, NULL, NULL, NULL};
+                                     set_from_options, start, report, finish, NULL, checkpoint, restore};

@@ -1,5 +1,7 @@
 #include <math.h>
 
+#include <unistd.h>
+
 #include "scene_util.h"
 
 const DpWallControl DpOedometer[PN_NSIDES] = {DP_WALL_FIXED, DP_WALL_FIXED, DP_WALL_FIXED, DP_WALL_STRESS};
@@ -177,5 +179,76 @@ PetscErrorCode DpTableFree(DpTable *t)
   PetscFunctionBeginUser;
   PetscCall(PetscFree(t->v));
   t->nrow = t->cap = 0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpTableCheckpoint(hid_t g, const char *name, const DpTable *t)
+{
+  hsize_t dims[2] = {(hsize_t)t->nrow, (hsize_t)t->ncol};
+  return PnH5WriteDataset(g, name, H5T_NATIVE_DOUBLE, 2, dims, t->v, "the scene's records");
+}
+
+PetscErrorCode DpTableRestore(hid_t g, const char *name, DpTable *t)
+{
+  size_t n;
+
+  PetscFunctionBeginUser;
+  PetscCall(PnH5DatasetSize(g, name, &n));
+  t->nrow = t->cap = (PetscInt)(n / (size_t)t->ncol);
+  PetscCall(PetscMalloc1(n + 1, &t->v));
+  PetscCall(PnH5ReadDataset(g, name, H5T_NATIVE_DOUBLE, n, t->v));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpSeriesCheckpoint(hid_t g, const char *name, FILE *fp)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(fflush(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot flush a series file");
+  PetscCall(PnH5WriteScalarAttribute(g, name, (double)ftell(fp)));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpSeriesRestore(hid_t g, const char *name, const char *path, FILE **fp)
+{
+  double bytes;
+
+  PetscFunctionBeginUser;
+  PetscCall(PnH5ReadScalarAttribute(g, name, &bytes));
+  PetscCheck(truncate(path, (off_t)bytes) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot cut %s back to its %.0f bytes at the checkpoint", path, bytes);
+  *fp = fopen(path, "a");
+  PetscCheck(*fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot append to %s", path);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpOutputPath(DpCoupler dp, const char *name, char path[PETSC_MAX_PATH_LEN])
+{
+  return PetscSNPrintf(path, PETSC_MAX_PATH_LEN, "%s/%s", dp->outdir, name);
+}
+
+PetscErrorCode DpPoroSceneCheckpoint(hid_t g, const void *state, size_t size, const DpTable *rec, FILE *series, FILE *profile)
+{
+  PetscFunctionBeginUser;
+  PetscCall(DpCheckpointWriteBlob(g, "state", state, size));
+  PetscCall(DpTableCheckpoint(g, "records", rec));
+  PetscCall(DpSeriesCheckpoint(g, "series_bytes", series));
+  PetscCall(DpSeriesCheckpoint(g, "profile_bytes", profile));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpPoroSceneRestore(DpCoupler dp, hid_t g, const char *prefix, void *state, size_t size, DpTable *rec, FILE **series, FILE **profile)
+{
+  char     name[64], path[PETSC_MAX_PATH_LEN];
+  PetscInt ncol = rec->ncol;
+
+  PetscFunctionBeginUser;
+  PetscCall(DpCheckpointReadBlob(g, "state", state, size));
+  *rec = (DpTable){.ncol = ncol};
+  PetscCall(DpTableRestore(g, "records", rec));
+  PetscCall(PetscSNPrintf(name, sizeof(name), "%s_series.csv", prefix));
+  PetscCall(DpOutputPath(dp, name, path));
+  PetscCall(DpSeriesRestore(g, "series_bytes", path, series));
+  PetscCall(PetscSNPrintf(name, sizeof(name), "%s_profile.csv", prefix));
+  PetscCall(DpOutputPath(dp, name, path));
+  PetscCall(DpSeriesRestore(g, "profile_bytes", path, profile));
   PetscFunctionReturn(0);
 }

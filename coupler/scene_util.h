@@ -52,4 +52,19 @@ typedef struct {
 } DpTable;
 PetscErrorCode DpTableAppend(DpTable *t, const double *row);
 PetscErrorCode DpTableFree(DpTable *t);
+
+/* Scene checkpoints: a table's rows (restored into new storage, t->ncol
+ * as set), and an open text series, whose length is kept and to which
+ * the file is cut back on restart before it is reopened to append. */
+PetscErrorCode DpTableCheckpoint(hid_t g, const char *name, const DpTable *t);
+PetscErrorCode DpTableRestore(hid_t g, const char *name, DpTable *t);
+PetscErrorCode DpSeriesCheckpoint(hid_t g, const char *name, FILE *fp);
+PetscErrorCode DpSeriesRestore(hid_t g, const char *name, const char *path, FILE **fp);
+/* The poromechanics scenes keep their struct (state, size), whose record
+ * table and two series <prefix>_series.csv and <prefix>_profile.csv are
+ * restored after the struct's bytes. */
+PetscErrorCode DpPoroSceneCheckpoint(hid_t g, const void *state, size_t size, const DpTable *rec, FILE *series, FILE *profile);
+PetscErrorCode DpPoroSceneRestore(DpCoupler dp, hid_t g, const char *prefix, void *state, size_t size, DpTable *rec, FILE **series, FILE **profile);
+/* dir/name, the path of a scene's output file. */
+PetscErrorCode DpOutputPath(DpCoupler dp, const char *name, char path[PETSC_MAX_PATH_LEN]);
 #endif

@@ -1,27 +1,33 @@
 #!/usr/bin/env bash
-# A run continued from a checkpoint repeats the unbroken run: the gas-fracture
-# case (cases/gas_fracture) for 60000 scene steps with a checkpoint every
-# 20000, then continued from its first checkpoint in a copy of its directory;
-# every frame (grains, pore pressures, bond states), the gas series and the
-# measured figures must be identical to the last bit (measured: they are, on
-# 1 and 2 ranks). And restarts that cannot work say why.
+# usage: restart.sh DEMPORE RANKS CHECKPOINT_STEPS OPTIONS...
+# A run continued from a checkpoint repeats the unbroken run: the scene of
+# OPTIONS with a checkpoint every CHECKPOINT_STEPS, then continued from its
+# first checkpoint in a copy of its directory; every frame (grains, pore
+# pressures, bond states), every CSV series and the measured figures (the
+# last line) must be identical to the last bit (measured: they are, for the
+# gas-injection scene on 1 and 2 ranks and for uniaxial-flow). And restarts
+# that cannot work say why.
 set -eu
-dempore=$1 ranks=$2
+dempore=$1 ranks=$2 every=$3
+shift 3
+opts=("$@")
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-opts=(-options_file "$(dirname "$0")/../../cases/gas_fracture/case.opts" -coupler_steps 60000)
 run() { mpirun -np "$ranks" "$dempore" "${opts[@]}" "$@"; }
-run -dempore_out "$tmp/a" -dempore_checkpoint 20000 >"$tmp/a.log" 2>&1
+run -dempore_out "$tmp/a" -dempore_checkpoint "$every" >"$tmp/a.log" 2>&1
 cp -r "$tmp/a" "$tmp/b"
 first=$(ls "$tmp"/b/checkpoint_*.h5 | head -1)
 echo "continuing from $(basename "$first")"
 run -dempore_out "$tmp/b" -dempore_restart "$first" >"$tmp/b.log" 2>&1
-grep '^axis_angle_deg=' "$tmp/a.log" | sed 's/^/unbroken:  /'
-grep '^axis_angle_deg=' "$tmp/b.log" | sed 's/^/continued: /'
+figures() { grep -v '^dempore: wrote' "$1" | tail -1; }
+echo "unbroken:  $(figures "$tmp/a.log")"
+echo "continued: $(figures "$tmp/b.log")"
 fail=0
-[ "$(grep '^axis_angle_deg=' "$tmp/a.log")" = "$(grep '^axis_angle_deg=' "$tmp/b.log")" ] || { echo "FAIL: figures differ"; fail=1; }
-cmp "$tmp/a/gas_series.csv" "$tmp/b/gas_series.csv" || { echo "FAIL: gas series differ"; fail=1; }
+[ "$(figures "$tmp/a.log")" = "$(figures "$tmp/b.log")" ] || { echo "FAIL: figures differ"; fail=1; }
+for f in "$tmp"/a/*.csv; do
+  if cmp "$f" "$tmp/b/$(basename "$f")"; then echo "$(basename "$f") identical"; else echo "FAIL: $(basename "$f") differs"; fail=1; fi
+done
 /usr/bin/python3 - "$tmp/a/dempore.h5" "$tmp/b/dempore.h5" <<'PY' || fail=1
 import sys, h5py, numpy as np
 a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
@@ -44,5 +50,4 @@ expect() { # expect MESSAGE ARGS...: the run fails and says MESSAGE
 }
 expect "restart with the options of the run that wrote it" -dempore_out "$tmp/b" -dempore_restart "$first" -dem_grains 300
 expect "cannot read LIGGGHTS's restart file" -dempore_out "$tmp/b" -dempore_restart "$tmp/b/none.h5"
-expect "cannot be checkpointed or restarted" -dempore_scene terzaghi -dempore_out "$tmp/c" -dempore_checkpoint 20000
 exit $fail
