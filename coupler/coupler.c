@@ -13,7 +13,7 @@
 #define DEMPORE_INPUTS_DIR "liggghts_inputs"
 #endif
 
-static PetscLogEvent DP_EVENT_DEM, DP_EVENT_BONDS, DP_EVENT_COUPLE;
+static PetscLogEvent DP_EVENT_DEM, DP_EVENT_BONDS, DP_EVENT_COUPLE, DP_EVENT_SPLIT;
 
 /* LIGGGHTS writes its errors to its log (its screen output is off, the
  * progress lines are ours) and then exits the process; this makes its last
@@ -85,6 +85,7 @@ PetscErrorCode DpCouplerCreate(MPI_Comm comm, DpCoupler *out)
     PetscCall(PetscLogEventRegister("DpDEM", id, &DP_EVENT_DEM));
     PetscCall(PetscLogEventRegister("DpBondsWalls", id, &DP_EVENT_BONDS));
     PetscCall(PetscLogEventRegister("DpCouple", id, &DP_EVENT_COUPLE));
+    PetscCall(PetscLogEventRegister("DpUndrainedSplit", id, &DP_EVENT_SPLIT));
   }
   *out = dp;
   PetscFunctionReturn(0);
@@ -157,6 +158,9 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(PetscOptionsReal("-bond_fraction", "Fraction of the contacts bonded (chosen by a hash of the pair)", NULL, dp->bond_fraction, &dp->bond_fraction, NULL));
   PetscCall(PetscOptionsReal("-bond_gap", "Bond every pair closer than this surface gap (m); default 0.02 rmin", NULL, dp->bond_gap_tol, &dp->bond_gap_tol, NULL));
   PetscCall(PetscOptionsInt("-coupler_interval", "DEM steps per coupling interval", NULL, dp->interval, &dp->interval, NULL));
+  PetscCall(PetscOptionsBool("-coupler_undrained_split",
+                             "Between flow solves the brine answers the grains' motion every DEM step (compression, drainage to the neighbours): stable at any interval with stiff brine",
+                             NULL, dp->undrained_split, &dp->undrained_split, NULL));
   PetscCall(PetscOptionsInt("-coupler_report", "DEM steps per progress line and output frame", NULL, dp->report_steps, &dp->report_steps, NULL));
   PetscCall(PetscOptionsInt("-coupler_steps", "DEM steps of the scene", NULL, dp->scene_steps, &dp->scene_steps, NULL));
   PetscCall(PetscOptionsInt("-dempore_checkpoint", "Write a checkpoint every this many DEM steps of the scene (a multiple of -coupler_report; 0: none) as -dempore_out/checkpoint_<step>.h5 and .restart",
@@ -330,6 +334,12 @@ PetscErrorCode DpCouplerNetworkBonds(DpCoupler dp, PetscBool first)
   PetscFunctionReturn(0);
 }
 
+/* The gathered grains as porenet disks (rank 0). */
+static void gathered_disks(DpCoupler dp)
+{
+  for (PetscInt i = 0; i < dp->ngrain; i++) dp->disk[i] = (PnDisk){.x = dp->gather[3 * i], .y = dp->gather[3 * i + 1], .r = dp->radius[i]};
+}
+
 /* Positions -> network -> pressures -> forces, on rank 0; forces to all. */
 static PetscErrorCode couple(DpCoupler dp, PetscBool first)
 {
@@ -337,7 +347,7 @@ static PetscErrorCode couple(DpCoupler dp, PetscBool first)
   PetscCall(PetscLogEventBegin(DP_EVENT_COUPLE, 0, 0, 0, 0));
   lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
   if (dp->rank == 0) {
-    for (PetscInt i = 0; i < dp->ngrain; i++) dp->disk[i] = (PnDisk){.x = dp->gather[3 * i], .y = dp->gather[3 * i + 1], .r = dp->radius[i]};
+    gathered_disks(dp);
     PetscCall(PnNetworkSetBox(dp->net, dp->walls.pos));
     if (first) {
       PetscCall(PnNetworkSetDisks(dp->net, dp->ngrain, dp->disk));
@@ -345,10 +355,14 @@ static PetscErrorCode couple(DpCoupler dp, PetscBool first)
       PetscCall(PnNetworkSetUp(dp->net));
     } else {
       PetscInt its;
+      /* With the undrained split the brine has been stepped with the grains
+       * up to the previous step: the solve is the interval's last step, and
+       * implicit, so the pressure everywhere answers the network as a whole. */
+      if (dp->undrained_split) PetscCall(PnNetworkCommitUndrained(dp->net));
       PetscCall(PnNetworkUpdate(dp->net, dp->disk, NULL));
       PetscCall(DpCouplerNetworkBonds(dp, PETSC_FALSE));
       if (dp->scene->before_solve) PetscCall(dp->scene->before_solve(dp, dp->scene_ctx));
-      PetscCall(PnNetworkSolveTransient(dp->net, dp->interval * dp->dt));
+      PetscCall(PnNetworkSolveTransient(dp->net, (dp->undrained_split ? 1 : dp->interval) * dp->dt));
       PetscCall(PnNetworkGetSolveInfo(dp->net, &its, NULL));
       dp->timers.ksp_its += its;
     }
@@ -357,6 +371,24 @@ static PetscErrorCode couple(DpCoupler dp, PetscBool first)
   PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
   dp->timers.couplings++;
   PetscCall(PetscLogEventEnd(DP_EVENT_COUPLE, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* Between solves, with the undrained split: the brine's answer to this
+ * step's motion, as forces on every rank. */
+static PetscErrorCode undrained_step(DpCoupler dp, double step_dt)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(DP_EVENT_SPLIT, 0, 0, 0, 0));
+  lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
+  if (dp->rank == 0) {
+    const double *p;
+    gathered_disks(dp);
+    PetscCall(PnNetworkStepUndrained(dp->net, dp->disk, step_dt, &p));
+    PetscCall(PnNetworkComputeForcesFrom(dp->net, p, dp->pore_force));
+  }
+  PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
+  PetscCall(PetscLogEventEnd(DP_EVENT_SPLIT, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
@@ -398,7 +430,7 @@ static PetscErrorCode step(DpCoupler dp, long ntimestep, double **fext)
      * bonds only other ranks hold. */
     if (dp->size > 1) PetscCall(sync_bonds(dp));
     PetscCall(couple(dp, PETSC_FALSE));
-  }
+  } else if (dp->flow && advance && dp->undrained_split) PetscCall(undrained_step(dp, at.dt));
   if (dp->flow)
     for (int i = 0; i < at.nlocal; i++) {
       const int g = at.tag[i] - 1;

@@ -66,6 +66,7 @@ struct _p_DpCoupler {
   /* flow */
   PetscBool  flow;          /* the pore network is on */
   PetscInt   interval;      /* DEM steps per coupling interval */
+  PetscBool  undrained_split; /* between solves the brine answers the grains' motion every DEM step (porenet's undrained split) */
   PnNetwork  net;           /* rank 0 only */
   PnDisk    *disk;          /* rank 0: grains as porenet disks */
   double    *pore_force;    /* 2 per grain, held over the interval */

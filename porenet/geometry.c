@@ -141,6 +141,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
   double       cells_area = 0;
 
   PetscFunctionBeginUser;
+  net->dswept_valid = PETSC_FALSE;
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnDisk *a = &net->grain[net->throat[t].a], *b = &net->grain[net->throat[t].b];
     double        ex = b->x - a->x, ey = b->y - a->y, d = PetscSqrtReal(ex * ex + ey * ey);

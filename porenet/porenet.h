@@ -104,8 +104,27 @@ PetscErrorCode PnNetworkGetSweptVolumes(PnNetwork net, const double **volume);
 PetscErrorCode PnNetworkGetPoreNodes(PnNetwork net, const double **xy);
 /* Volumetric inflow (m^3/s, into the network) through one box side. */
 PetscErrorCode PnNetworkGetBoundaryInflow(PnNetwork net, PnSide side, double *inflow);
-/* Force of the pore pressures on every grain: f[2*i], f[2*i+1] (N). */
+/* Force of the pore pressures on every grain: f[2*i], f[2*i+1] (N); of
+ * the network's pressures, or of any pressures per pore. */
 PetscErrorCode PnNetworkComputeForces(PnNetwork net, double *f);
+PetscErrorCode PnNetworkComputeForcesFrom(PnNetwork net, const double *p, double *f);
+/* Undrained split of the coupling (undrained.c), between two solves: one
+ * DEM step of dt with the disks now at `disks` (moved from where the last
+ * update put them). Each brine pore takes up the change of its swept
+ * volume (to first order in the displacements) and drains toward its
+ * neighbours by one point-implicit Jacobi sweep of the backward-Euler
+ * step, starting from the last solve's pressures; gas and filling pores
+ * keep theirs. Returns the pressures (owned by the network, valid until
+ * the next call or solve). O(corners). */
+PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double dt, const double **p);
+/* The split's pressures, swept volumes (the linear change added to the
+ * volume history) and outflow become the network's state, as after a
+ * solve; the next update and transient solve (one DEM step) go on from
+ * there, the solve taking up what the first-order volumes missed. */
+PetscErrorCode PnNetworkCommitUndrained(PnNetwork net);
+/* d(swept area of each cell) / d(centre of each of its grains), 2 per
+ * corner in the cells' corner order (m). */
+PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept);
 PetscErrorCode PnNetworkGetSolveInfo(PnNetwork net, PetscInt *iterations, double *residual_norm);
 /* Permeability (m^2) across x or y of the box: unit pressure drop between
  * the two opposite sides, no flow through the other two. */

@@ -53,6 +53,13 @@ struct _p_PnNetwork {
   double *throat_gap, *throat_length, *throat_cond;
   double *throat_dir;    /* unit vector a -> b, 2 per throat */
   double *corner_force;  /* force per unit p h on the corner's grain, 2 per corner */
+  double *corner_dswept; /* d(swept area of the cell) / d(the corner grain's centre), 2 per corner (undrained.c) */
+  PetscBool dswept_valid; /* corner_dswept is of the present geometry */
+  /* undrained split between solves (undrained.c): pressures, each pore's
+   * swept volume change at the last step, scratch; valid until a solve */
+  double   *split_p, *split_dV, *split_R, *split_work; /* R: brine each pore's state holds beyond its conservative inflow */
+  double    split_outflow; /* brine out through the held sides over the split's steps (m^3) */
+  PetscBool split_valid;
   double *exterior_force; /* hull throat: force per unit p h on its grains' outer arcs, a then b, 4 per throat */
   PetscInt *hull_in; /* scratch, per grain: the hull throat ending there */
   double   *exterior_area; /* scratch, per throat: outer region polygon and sectors */

@@ -372,6 +372,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));
   PetscCall(VecRestoreArray(net->x, &x));
   net->have_volume_prev = PETSC_TRUE;
+  net->split_valid      = PETSC_FALSE; /* the undrained split starts again from these */
   PetscFunctionReturn(0);
 }
 
@@ -412,11 +413,16 @@ PetscErrorCode PnNetworkGetBoundaryInflow(PnNetwork net, PnSide side, double *in
 
 PetscErrorCode PnNetworkComputeForces(PnNetwork net, double *f)
 {
+  return PnNetworkComputeForcesFrom(net, net->pressure, f);
+}
+
+PetscErrorCode PnNetworkComputeForcesFrom(PnNetwork net, const double *pressure, double *f)
+{
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(PN_EVENT_FORCES, 0, 0, 0, 0));
   PetscCall(PetscArrayzero(f, 2 * net->ngrain));
   for (PetscInt p = 0; p < net->npore; p++) {
-    const double ph = net->pressure[p] * net->h;
+    const double ph = pressure[p] * net->h;
     for (PetscInt k = net->cell_ptr[p]; k < net->cell_ptr[p + 1]; k++) {
       const PetscInt g = net->cell_grain[k];
       f[2 * g] += ph * net->corner_force[2 * k];
@@ -428,7 +434,7 @@ PetscErrorCode PnNetworkComputeForces(PnNetwork net, double *f)
     const PnSide    side = (PnSide)(-1 - th->q);
     double          ph;
     if (th->q >= 0) continue;
-    ph = (net->bc_type[side] == PN_BC_PRESSURE ? net->bc_pressure[side] : net->pressure[th->p]) * net->h;
+    ph = (net->bc_type[side] == PN_BC_PRESSURE ? net->bc_pressure[side] : pressure[th->p]) * net->h;
     f[2 * th->a] += ph * net->exterior_force[4 * t];
     f[2 * th->a + 1] += ph * net->exterior_force[4 * t + 1];
     f[2 * th->b] += ph * net->exterior_force[4 * t + 2];

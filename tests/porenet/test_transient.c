@@ -5,7 +5,9 @@
  * cell-centred discretisation of p_t = D p_xx with D = g s^2 K / V on
  * [0, N s], p(0) = 1, p_x(N s) = 0:
  *   p = 1 - sum_m (2/M) sin(M x / l) exp(-M^2 D t / l^2), M = (2m+1) pi / 2.
- * Expected: first order in dt (backward Euler), second order in 1/N. */
+ * Expected: first order in dt (backward Euler), second order in 1/N.
+ * And the undrained split: its swept-volume gradient against exact swept
+ * volumes, its per-step drainage monotone. */
 #include <math.h>
 
 #include "testutil.h"
@@ -87,8 +89,101 @@ static void converges_in_dt(void **state)
   assert_true(fabs(log2(e[0] / e[1]) - 1) < 0.15 && fabs(log2(e[1] / e[2]) - 1) < 0.15);
 }
 
+/* The swept-volume gradient of the undrained split against exact swept
+ * volumes: every disk of a random pack moved by eps r in a direction of its
+ * own; the first-order change G . dx and the moved cells' exact change
+ * differ by a fraction of the change that falls with eps. */
+static double swept_gradient_error(double eps)
+{
+  PnPack        pack;
+  PnNetwork     net;
+  PnDisk       *moved;
+  double       *pred, *V0, err = 0, dmax = 0;
+  const double *G;
+  OK(PnPackRandom(400, 0.5e-4, 1e-4, 0.75, 3, 0.02, &pack));
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
+  OK(PnNetworkSetBox(net, pack.box));
+  OK(PnNetworkSetUp(net));
+  OK(PetscMalloc3(pack.n, &moved, net->npore, &pred, net->npore, &V0));
+  for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){pack.disk[i].x + eps * pack.disk[i].r * cos(2.4 * i), pack.disk[i].y + eps * pack.disk[i].r * sin(2.4 * i), pack.disk[i].r};
+  OK(PnNetworkGetSweptGradient(net, &G));
+  for (PetscInt i = 0; i < net->npore; i++) {
+    pred[i] = 0;
+    for (PetscInt k = net->cell_ptr[i]; k < net->cell_ptr[i + 1]; k++) {
+      const PetscInt g = net->cell_grain[k];
+      pred[i] += (G[2 * k] * (moved[g].x - pack.disk[g].x) + G[2 * k + 1] * (moved[g].y - pack.disk[g].y)) * net->h;
+    }
+  }
+  OK(PetscArraycpy(V0, net->pore_swept, net->npore));
+  {
+    PnUpdateInfo info;
+    OK(PnNetworkUpdate(net, moved, &info));
+    assert_false(info.rebuilt); /* same cells: the exact volumes are of the same pores */
+  }
+  for (PetscInt i = 0; i < net->npore; i++) {
+    dmax = PetscMax(dmax, fabs(net->pore_swept[i] - V0[i]));
+    err  = PetscMax(err, fabs(pred[i] - (net->pore_swept[i] - V0[i])));
+  }
+  OK(PetscFree3(moved, pred, V0));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+  return err / dmax;
+}
+
+static void swept_gradient_is_exact_to_first_order(void **state)
+{
+  const double e1 = swept_gradient_error(1e-3), e2 = swept_gradient_error(1e-4);
+  (void)state;
+  print_message("swept volumes, disks moved by 1e-3 r: first-order error %.3g of the largest change; by 1e-4 r: %.3g\n", e1, e2);
+  assert_true(e1 < 10 * 1e-3 && e2 < 10 * 1e-4);
+  assert_true(e2 < 0.2 * e1); /* falls with eps */
+}
+
+/* The split's per-step drainage on a rigid network (the column of
+ * column_error, pressure 1 at its left face): monotone, never above the
+ * held pressure nor below 0, and after many steps at the steady state. */
+static void undrained_steps_drain_monotonically(void **state)
+{
+  const double  r = 1e-4, gap = 2e-5;
+  const PetscInt N = 16;
+  PnPack        pack;
+  PnNetwork     net;
+  double        box[4], worst = 0, lo = 0, hi = 0, W0, O0, W, O;
+  const double *p;
+  (void)state;
+  OK(PnPackSquare(r, gap, 2, N + 1, &pack));
+  box[0] = pack.disk[0].x;
+  box[1] = pack.disk[N].x;
+  box[2] = 0;
+  box[3] = pack.disk[pack.n - 1].y + r;
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
+  OK(PnNetworkSetBox(net, box));
+  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, s == PN_SIDE_XMIN ? PN_BC_PRESSURE : PN_BC_NOFLOW, 1));
+  OK(PnNetworkSetUp(net));
+  assert_int_equal(net->npore, N);
+  OK(PnNetworkGetBrineVolume(net, &W0, &O0));
+  for (int k = 0; k < 20000; k++) {
+    OK(PnNetworkStepUndrained(net, pack.disk, 1e-3, &p));
+    for (PetscInt i = 0; i < N; i++) lo = PetscMin(lo, p[i]), hi = PetscMax(hi, p[i]);
+  }
+  for (PetscInt i = 0; i < N; i++) worst = PetscMax(worst, fabs(p[i] - 1));
+  OK(PnNetworkCommitUndrained(net));
+  OK(PnNetworkSolveTransient(net, 1e-3)); /* the interval's last step returns what the sweeps did not conserve */
+  OK(PnNetworkGetBrineVolume(net, &W, &O));
+  print_message("20000 undrained-split steps on a rigid %d-pore column: pressures in [%g, %g], %.2e from the steady state; after the interval's solve brine in + out changed by %.3g of the brine taken in\n", (int)N, lo, hi, worst, (W + O - W0 - O0) / (W - W0));
+  assert_true(fabs(W + O - W0 - O0) < 1e-6 * fabs(W - W0));
+  assert_true(lo >= 0 && hi <= 1 + 1e-15);
+  assert_true(worst < 1e-6);
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
 int main(int argc, char **argv)
 {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(converges_in_column_length), cmocka_unit_test(converges_in_dt)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(converges_in_column_length), cmocka_unit_test(converges_in_dt),
+                                     cmocka_unit_test(swept_gradient_is_exact_to_first_order),
+                                     cmocka_unit_test(undrained_steps_drain_monotonically)};
   return RUN(tests);
 }

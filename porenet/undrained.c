@@ -1,0 +1,160 @@
+/* The undrained split of the coupling (after Kim, Tchelepi and Juanes
+ * 2011): between two flow solves the grains move under the pressures their
+ * own motion gives the brine, and the solve at the end of the interval then
+ * drains what the motion compressed, from the pressures of the last solve.
+ * Handing the grains the last solve's pressures for a whole interval
+ * instead is conditionally stable: stiff brine pushes a grain through a
+ * wall once the interval exceeds the undrained response.
+ *
+ * The swept volume change is taken to first order in the displacements, with the exact
+ * gradient of each cell's swept area (cell polygon minus the grains'
+ * sectors) with respect to its grain centres, cached per update. Hull
+ * pores' outer regions (-porenet_outer_regions) are not in the gradient. */
+#include "porenet_impl.h"
+
+/* d(swept area of each cell) / d(centre of each of its grains), 2 per corner. */
+static PetscErrorCode swept_gradient(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  if (!net->corner_dswept) PetscCall(PetscMalloc1(2 * net->ncorner + 1, &net->corner_dswept));
+  PetscCall(PetscArrayzero(net->corner_dswept, 2 * net->ncorner));
+  for (PetscInt p = 0; p < net->npore; p++) {
+    const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
+    double        *G = &net->corner_dswept[2 * s];
+    for (PetscInt k = 0; k < m; k++) {
+      const PetscInt next = (k + 1) % m, prev = (k + m - 1) % m;
+      const PnDisk  *c = &net->grain[net->cell_grain[s + k]], *cn = &net->grain[net->cell_grain[s + next]], *cp = &net->grain[net->cell_grain[s + prev]];
+      const double   nx = cn->x - c->x, ny = cn->y - c->y, px = cp->x - c->x, py = cp->y - c->y;
+      const double   nn = nx * nx + ny * ny, pp = px * px + py * py, sector = 0.5 * c->r * c->r;
+      /* the corner angle runs ccw from the edge to next to the edge to prev */
+      const double dtn[2] = {ny / nn, -nx / nn}, dtp[2] = {-py / pp, px / pp};
+      /* polygon area (shoelace, ccw) */
+      G[2 * k] += 0.5 * (cn->y - cp->y);
+      G[2 * k + 1] += 0.5 * (cp->x - cn->x);
+      /* less the sector r^2 theta / 2 */
+      G[2 * k] += sector * (dtn[0] + dtp[0]);
+      G[2 * k + 1] += sector * (dtn[1] + dtp[1]);
+      G[2 * next] -= sector * dtn[0];
+      G[2 * next + 1] -= sector * dtn[1];
+      G[2 * prev] -= sector * dtp[0];
+      G[2 * prev + 1] -= sector * dtp[1];
+    }
+  }
+  net->dswept_valid = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() first");
+  if (!net->dswept_valid) PetscCall(swept_gradient(net));
+  *dswept = net->corner_dswept;
+  PetscFunctionReturn(0);
+}
+
+/* One DEM step of dt between solves, the disks now at `disks`: each brine
+ * pore takes up the change of its swept volume since the last step and
+ * relaxes toward its neighbours, one point-implicit Jacobi sweep of the
+ * backward-Euler step from the previous step's pressures,
+ *   (S/dt + sum g) p = S/dt p_old - dV/dt + sum g p_j,  S = V / K_f.
+ * The weights are positive, so no pressure leaves the range of its
+ * neighbours' and its own plus what its compression adds: stable at any dt.
+ * A large pore answers its compression as the undrained brine would (a
+ * spring of K_f); a pore too small to hold brine passes its neighbours'
+ * pressure plus a dashpot dV / (g dt), as an implicit solve every step
+ * would: the split stays stable on packs with nearly closed pores. */
+PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double dt, const double **p)
+{
+  const double *G;
+  double       *num, *den, *dV_before;
+
+  PetscFunctionBeginUser;
+  PetscCheck(net->Kf > 0 && PetscIsNormalReal(net->Kf) && dt > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
+             "the undrained split needs compressible brine (a finite -porenet_bulk_modulus) and a positive step");
+  PetscCall(PnNetworkGetSweptGradient(net, &G));
+  for (PetscInt i = 0; i < net->npore; i++)
+    PetscCheck(net->phase[i] != PN_FILLING, PETSC_COMM_SELF, PETSC_ERR_SUP, "the undrained split is for brine and gas pores; a filling pore's brine leaves through the transient solves");
+  if (!net->split_p) PetscCall(PetscMalloc4(net->npore + 1, &net->split_p, net->npore + 1, &net->split_dV, net->npore + 1, &net->split_R, 3 * (net->npore + 1), &net->split_work));
+  if (!net->split_valid) {
+    PetscCall(PetscArraycpy(net->split_p, net->pressure, net->npore));
+    PetscCall(PetscArrayzero(net->split_dV, net->npore));
+    PetscCall(PetscArrayzero(net->split_R, net->npore));
+    net->split_outflow = 0;
+    net->split_valid   = PETSC_TRUE;
+  }
+  num       = net->split_work;
+  den       = net->split_work + net->npore;
+  dV_before = net->split_work + 2 * net->npore;
+  for (PetscInt i = 0; i < net->npore; i++) {
+    double dV = 0;
+    for (PetscInt k = net->cell_ptr[i]; k < net->cell_ptr[i + 1]; k++) {
+      const PnDisk *now = &disks[net->cell_grain[k]], *then = &net->grain[net->cell_grain[k]];
+      dV += G[2 * k] * (now->x - then->x) + G[2 * k + 1] * (now->y - then->y);
+    }
+    dV *= net->h;
+    {
+      const double S = net->pore_volume[i] / (net->Kf * dt);
+      num[i] = S * net->split_p[i] - (dV - net->split_dV[i]) / dt;
+      den[i] = S;
+    }
+    dV_before[i]     = net->split_dV[i];
+    net->split_dV[i] = dV;
+  }
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    const double    g  = PnFlowConductance(net, t);
+    if (g == 0) continue;
+    if (th->q >= 0) {
+      num[th->p] += g * net->split_p[th->q];
+      num[th->q] += g * net->split_p[th->p];
+      den[th->p] += g;
+      den[th->q] += g;
+    } else if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) {
+      num[th->p] += g * net->bc_pressure[-1 - th->q];
+      den[th->p] += g;
+    }
+  }
+  /* The sweep's fluxes from old neighbours and new selves are not
+   * antisymmetric: brine is not conserved step by step. Each pore keeps
+   * the brine its new state holds beyond what the conservative fluxes of
+   * the new pressures brought (R), and the interval's implicit solve
+   * returns it (CommitUndrained), so every interval conserves brine. */
+  for (PetscInt i = 0; i < net->npore; i++) {
+    const double p_old = net->split_p[i];
+    if (net->phase[i] != PN_BRINE) continue;
+    net->split_p[i] = num[i] / den[i];
+    net->split_R[i] += net->pore_volume[i] / net->Kf * (net->split_p[i] - p_old) + (net->split_dV[i] - dV_before[i]);
+  }
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    const double    g  = PnFlowConductance(net, t);
+    if (g == 0) continue;
+    if (th->q >= 0) {
+      const double flow = g * (net->split_p[th->p] - net->split_p[th->q]) * dt; /* p -> q */
+      net->split_R[th->p] += flow;
+      net->split_R[th->q] -= flow;
+    } else if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) {
+      const double out = g * (net->split_p[th->p] - net->bc_pressure[-1 - th->q]) * dt;
+      net->split_R[th->p] += out;
+      net->split_outflow += out;
+    }
+  }
+  for (PetscInt i = 0; i < net->npore; i++)
+    if (net->phase[i] != PN_BRINE) net->split_R[i] = 0; /* gas and held pores take no brine */
+  *p = net->split_p;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkCommitUndrained(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  if (!net->split_valid) PetscFunctionReturn(0);
+  for (PetscInt i = 0; i < net->npore; i++) {
+    net->pressure[i] = net->split_p[i];
+    net->volume_prev[i] += net->split_dV[i] - net->split_R[i];
+  }
+  net->brine_outflow += net->split_outflow;
+  net->split_valid = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
