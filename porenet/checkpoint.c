@@ -50,7 +50,6 @@ PetscErrorCode PnNetworkCheckpoint(PnNetwork net, hid_t g)
     dims[0] = (hsize_t)net->npore;
     PetscCall(PnH5WriteDataset(g, "split_p", H5T_NATIVE_DOUBLE, 1, dims, net->split_p, "Pa"));
     PetscCall(PnH5WriteDataset(g, "split_dV", H5T_NATIVE_DOUBLE, 1, dims, net->split_dV, "m^3"));
-    PetscCall(PnH5WriteDataset(g, "split_R", H5T_NATIVE_DOUBLE, 1, dims, net->split_R, "m^3"));
     PetscCall(PnH5WriteScalarAttribute(g, "split_outflow", net->split_outflow));
   }
   /* The preconditioner is not saved: the next solve of the running
@@ -115,10 +114,9 @@ PetscErrorCode PnNetworkSetUpFromCheckpoint(PnNetwork net, hid_t g)
     net->have_volume_prev = have != 0 ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PnH5ReadScalarAttribute(g, "split_valid", &have));
     if (have != 0) {
-      PetscCall(PetscMalloc4(n + 1, &net->split_p, n + 1, &net->split_dV, n + 1, &net->split_R, 3 * (n + 1), &net->split_work));
+      PetscCall(PetscMalloc3(n + 1, &net->split_p, n + 1, &net->split_dV, 2 * (n + 1), &net->split_work));
       PetscCall(PnH5ReadDataset(g, "split_p", H5T_NATIVE_DOUBLE, n, net->split_p));
       PetscCall(PnH5ReadDataset(g, "split_dV", H5T_NATIVE_DOUBLE, n, net->split_dV));
-      PetscCall(PnH5ReadDataset(g, "split_R", H5T_NATIVE_DOUBLE, n, net->split_R));
       PetscCall(PnH5ReadScalarAttribute(g, "split_outflow", &net->split_outflow));
       net->split_valid = PETSC_TRUE;
     }

@@ -69,7 +69,7 @@ static PetscErrorCode free_geometry(PnNetwork net)
   PetscCall(PetscFree4(net->throat_gap, net->throat_length, net->throat_cond, net->throat_dir));
   PetscCall(PetscFree(net->corner_force));
   PetscCall(PetscFree(net->corner_dswept));
-  PetscCall(PetscFree4(net->split_p, net->split_dV, net->split_R, net->split_work));
+  PetscCall(PetscFree3(net->split_p, net->split_dV, net->split_work));
   net->dswept_valid = net->split_valid = PETSC_FALSE;
   PetscCall(PetscFree3(net->exterior_force, net->hull_in, net->exterior_area));
   PetscFunctionReturn(0);

@@ -57,7 +57,7 @@ struct _p_PnNetwork {
   PetscBool dswept_valid; /* corner_dswept is of the present geometry */
   /* undrained split between solves (undrained.c): pressures, each pore's
    * swept volume change at the last step, scratch; valid until a solve */
-  double   *split_p, *split_dV, *split_R, *split_work; /* R: brine each pore's state holds beyond its conservative inflow */
+  double   *split_p, *split_dV, *split_work;
   double    split_outflow; /* brine out through the held sides over the split's steps (m^3) */
   PetscBool split_valid;
   double *exterior_force; /* hull throat: force per unit p h on its grains' outer arcs, a then b, 4 per throat */

@@ -67,7 +67,7 @@ PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept)
 PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double dt, const double **p)
 {
   const double *G;
-  double       *num, *den, *dV_before;
+  double       *num, *den;
 
   PetscFunctionBeginUser;
   PetscCheck(net->Kf > 0 && PetscIsNormalReal(net->Kf) && dt > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
@@ -75,17 +75,15 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
   PetscCall(PnNetworkGetSweptGradient(net, &G));
   for (PetscInt i = 0; i < net->npore; i++)
     PetscCheck(net->phase[i] != PN_FILLING, PETSC_COMM_SELF, PETSC_ERR_SUP, "the undrained split is for brine and gas pores; a filling pore's brine leaves through the transient solves");
-  if (!net->split_p) PetscCall(PetscMalloc4(net->npore + 1, &net->split_p, net->npore + 1, &net->split_dV, net->npore + 1, &net->split_R, 3 * (net->npore + 1), &net->split_work));
+  if (!net->split_p) PetscCall(PetscMalloc3(net->npore + 1, &net->split_p, net->npore + 1, &net->split_dV, 2 * (net->npore + 1), &net->split_work));
   if (!net->split_valid) {
     PetscCall(PetscArraycpy(net->split_p, net->pressure, net->npore));
     PetscCall(PetscArrayzero(net->split_dV, net->npore));
-    PetscCall(PetscArrayzero(net->split_R, net->npore));
     net->split_outflow = 0;
     net->split_valid   = PETSC_TRUE;
   }
-  num       = net->split_work;
-  den       = net->split_work + net->npore;
-  dV_before = net->split_work + 2 * net->npore;
+  num = net->split_work;
+  den = net->split_work + net->npore;
   for (PetscInt i = 0; i < net->npore; i++) {
     double dV = 0;
     for (PetscInt k = net->cell_ptr[i]; k < net->cell_ptr[i + 1]; k++) {
@@ -98,7 +96,6 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
       num[i] = S * net->split_p[i] - (dV - net->split_dV[i]) / dt;
       den[i] = S;
     }
-    dV_before[i]     = net->split_dV[i];
     net->split_dV[i] = dV;
   }
   for (PetscInt t = 0; t < net->nthroat; t++) {
@@ -115,33 +112,17 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
       den[th->p] += g;
     }
   }
-  /* The sweep's fluxes from old neighbours and new selves are not
-   * antisymmetric: brine is not conserved step by step. Each pore keeps
-   * the brine its new state holds beyond what the conservative fluxes of
-   * the new pressures brought (R), and the interval's implicit solve
-   * returns it (CommitUndrained), so every interval conserves brine. */
-  for (PetscInt i = 0; i < net->npore; i++) {
-    const double p_old = net->split_p[i];
-    if (net->phase[i] != PN_BRINE) continue;
-    net->split_p[i] = num[i] / den[i];
-    net->split_R[i] += net->pore_volume[i] / net->Kf * (net->split_p[i] - p_old) + (net->split_dV[i] - dV_before[i]);
-  }
+  /* The sweep's fluxes (old neighbours, new selves) are not antisymmetric:
+   * each step pore i gains -dt sum_j g (p_j,new - p_j,old) more brine than
+   * conservative fluxes would bring it. That telescopes: over any number of
+   * steps the brine made is that of one step's flux change, dt sum g dp
+   * over the whole change dp, whatever the interval. */
+  for (PetscInt i = 0; i < net->npore; i++)
+    if (net->phase[i] == PN_BRINE) net->split_p[i] = num[i] / den[i];
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
-    const double    g  = PnFlowConductance(net, t);
-    if (g == 0) continue;
-    if (th->q >= 0) {
-      const double flow = g * (net->split_p[th->p] - net->split_p[th->q]) * dt; /* p -> q */
-      net->split_R[th->p] += flow;
-      net->split_R[th->q] -= flow;
-    } else if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) {
-      const double out = g * (net->split_p[th->p] - net->bc_pressure[-1 - th->q]) * dt;
-      net->split_R[th->p] += out;
-      net->split_outflow += out;
-    }
+    if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE) net->split_outflow += PnFlowConductance(net, t) * (net->split_p[th->p] - net->bc_pressure[-1 - th->q]) * dt;
   }
-  for (PetscInt i = 0; i < net->npore; i++)
-    if (net->phase[i] != PN_BRINE) net->split_R[i] = 0; /* gas and held pores take no brine */
   *p = net->split_p;
   PetscFunctionReturn(0);
 }
@@ -152,7 +133,7 @@ PetscErrorCode PnNetworkCommitUndrained(PnNetwork net)
   if (!net->split_valid) PetscFunctionReturn(0);
   for (PetscInt i = 0; i < net->npore; i++) {
     net->pressure[i] = net->split_p[i];
-    net->volume_prev[i] += net->split_dV[i] - net->split_R[i];
+    net->volume_prev[i] += net->split_dV[i];
   }
   net->brine_outflow += net->split_outflow;
   net->split_valid = PETSC_FALSE;

@@ -33,6 +33,11 @@ set_tests_properties(dempore_terzaghi PROPERTIES TIMEOUT 1200 LABELS long)
 add_test(NAME dempore_lost_grain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lost_grain.sh $<TARGET_FILE:dempore>)
 set_tests_properties(dempore_lost_grain PROPERTIES TIMEOUT 300)
 
+# The same stiff brine at the same interval with the undrained split: stable
+# and still following diffusion.
+add_test(NAME dempore_stiff_brine_split COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stiff_split.sh $<TARGET_FILE:dempore>)
+set_tests_properties(dempore_stiff_brine_split PROPERTIES TIMEOUT 300)
+
 # Gas-driven fracture under sigma_h = sigma_v / 2 (cases/gas_fracture,
 # seed 1): the invaded region grows vertical and long. The issue's bounds
 # for one realisation: major axis within 20 degrees of vertical, aspect
