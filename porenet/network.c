@@ -43,6 +43,7 @@ PetscErrorCode PnNetworkCreate(PnNetwork *net)
   n->outer_regions        = PETSC_FALSE;
   n->cap                  = (PnCapillaryParams){.surface_tension = 0.072, .contact_angle = 0};
   n->gas_amount           = -1;
+  n->split_sweeps         = 4;
   PetscCall(PnEntryLawFind("young-laplace", &n->entry_law));
   n->pc_reuse_max         = 10;
   n->true_residual_check  = PETSC_TRUE;
@@ -244,14 +245,6 @@ PetscErrorCode PnNetworkSetFluid(PnNetwork net, double viscosity, double bulk_mo
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode PnNetworkSetSkeletonCompressibility(PnNetwork net, double beta)
-{
-  PetscFunctionBeginUser;
-  PetscCheck(beta >= 0 && PetscIsNormalReal(beta + 1), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "skeleton compressibility %g must be finite and >= 0", beta);
-  net->skeleton_compressibility = beta;
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode PnNetworkGetFluid(PnNetwork net, double *viscosity, double *bulk_modulus)
 {
   PetscFunctionBeginUser;
@@ -334,10 +327,8 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
     if (set) PetscCall(PnEntryLawFind(law, &net->entry_law));
     PetscCall(PnNetworkSetCapillary(net, net->cap.surface_tension, theta * PETSC_PI / 180));
   }
-  PetscCall(PetscOptionsReal("-porenet_skeleton_compressibility",
-                             "Transient: pore volumes are predicted to grow by V beta dp with the step's pressure change (beta ~ alpha^2 / K_drained, 1/Pa); stabilises long coupling intervals",
-                             NULL, net->skeleton_compressibility, &net->skeleton_compressibility, NULL));
-  PetscCheck(net->skeleton_compressibility >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_skeleton_compressibility must be >= 0");
+  PetscCall(PetscOptionsInt("-porenet_split_sweeps", "Undrained split of a coupling: point-implicit Jacobi sweeps per DEM step", NULL, net->split_sweeps, &net->split_sweeps, NULL));
+  PetscCheck(net->split_sweeps >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_split_sweeps %" PetscInt_FMT " must be at least 1", net->split_sweeps);
   PetscCall(PetscOptionsBool("-porenet_outer_regions", "The hull pores also hold the fluid between the hull and the box (experimental: its share changes in jumps when the hull changes, which was measured to destabilise a coupled run)", NULL, net->outer_regions,
                              &net->outer_regions, NULL));
   PetscCall(PetscOptionsReal("-porenet_hull_max_gap", "Peel hull cells whose hull throat is wider than this many mean diameters", NULL,

@@ -60,14 +60,6 @@ PetscErrorCode PnNetworkSetBondStates(PnNetwork net, const PetscBool *intact);
 PetscErrorCode PnNetworkSetThickness(PnNetwork net, double h);
 PetscErrorCode PnNetworkSetFluid(PnNetwork net, double viscosity, double bulk_modulus);
 PetscErrorCode PnNetworkGetFluid(PnNetwork net, double *viscosity, double *bulk_modulus);
-/* Skeleton predictor of the transient solve (a fixed-stress split taken in
- * one pass): each pore is expected to grow by V beta (p_new - p_old) over
- * the step, which enters implicitly; the next step's source is the actual
- * volume change minus that prediction, so mass is conserved. A staggered
- * coupling whose grains answer the pressures of the previous interval is
- * unstable with stiff brine at long intervals without it; beta near
- * alpha^2 / K_drained of the skeleton (1/Pa) stabilises it. Default 0. */
-PetscErrorCode PnNetworkSetSkeletonCompressibility(PnNetwork net, double beta);
 PetscErrorCode PnNetworkSetConductanceModel(PnNetwork net, const char *name);
 /* -porenet_* options; also the KSP's -ksp_* and -pc_* options. */
 PetscErrorCode PnNetworkSetFromOptions(PnNetwork net);

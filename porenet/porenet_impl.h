@@ -30,7 +30,6 @@ struct _p_PnNetwork {
   const PnConductanceModel     *model;
   double    update_tol;   /* tolerated local power-test violation, / r^2 */
   PetscBool outer_regions; /* the hull pores hold the fluid out to the box */
-  double    skeleton_compressibility; /* beta (1/Pa) of the transient's skeleton predictor; 0: none */
   PnCapillaryParams  cap;
   const PnEntryLaw  *entry_law;
   double    hull_max_gap; /* widest hull throat kept, in mean diameters */
@@ -58,6 +57,7 @@ struct _p_PnNetwork {
   /* undrained split between solves (undrained.c): pressures, each pore's
    * swept volume change at the last step, scratch; valid until a solve */
   double   *split_p, *split_dV, *split_work;
+  PetscInt  split_sweeps; /* Jacobi sweeps per step */
   double    split_outflow; /* brine out through the held sides over the split's steps (m^3) */
   PetscBool split_valid;
   double *exterior_force; /* hull throat: force per unit p h on its grains' outer arcs, a then b, 4 per throat */

@@ -184,7 +184,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
   PetscScalar    *a, *b;
   PetscInt       *sealed       = net->sealed;
   /* PETSC_INFINITY is finite (PETSC_MAX_REAL / 4): test against it, not isinf */
-  const PetscBool compressible = dt > 0 && (net->Kf < PETSC_INFINITY || net->skeleton_compressibility > 0) ? PETSC_TRUE : PETSC_FALSE;
+  const PetscBool compressible = dt > 0 && net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
 
   PetscFunctionBeginUser;
   PetscCall(MatSeqAIJGetArray(net->A, &a));
@@ -218,7 +218,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
   *nsealed = 0;
   if (compressible)
     for (PetscInt i = 0; i < net->npore; i++) {
-      const double c = net->phase[i] == PN_BRINE ? net->pore_volume[i] * (1 / net->Kf + net->skeleton_compressibility) / dt : 0;
+      const double c = net->phase[i] == PN_BRINE ? net->pore_volume[i] * (1 / net->Kf) / dt : 0;
       a[net->diag_pos[i]] += c;
       b[i] += c * net->pressure[i];
     }
@@ -364,11 +364,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   if (dt > 0 && net->have_volume_prev)
     for (PetscInt i = 0; i < net->npore; i++)
       if (net->phase[i] == PN_FILLING) net->fill_volume[i] += net->pore_swept[i] - net->volume_prev[i];
-  /* The skeleton predictor stored V beta dp of this step's pressure change
-   * already; the next step's source counts only what the pores' actual
-   * volume change adds to it, so the sum over steps is the actual change. */
-  for (PetscInt i = 0; i < net->npore; i++)
-    net->volume_prev[i] = net->pore_swept[i] + (dt > 0 ? net->pore_volume[i] * net->skeleton_compressibility * (x[i] - net->pressure[i]) : 0);
+  PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));
   PetscCall(VecRestoreArray(net->x, &x));
   net->have_volume_prev = PETSC_TRUE;

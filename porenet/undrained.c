@@ -67,7 +67,7 @@ PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept)
 PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double dt, const double **p)
 {
   const double *G;
-  double       *num, *den;
+  double       *num, *den, *self, *self_den;
 
   PetscFunctionBeginUser;
   PetscCheck(net->Kf > 0 && PetscIsNormalReal(net->Kf) && dt > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
@@ -75,15 +75,17 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
   PetscCall(PnNetworkGetSweptGradient(net, &G));
   for (PetscInt i = 0; i < net->npore; i++)
     PetscCheck(net->phase[i] != PN_FILLING, PETSC_COMM_SELF, PETSC_ERR_SUP, "the undrained split is for brine and gas pores; a filling pore's brine leaves through the transient solves");
-  if (!net->split_p) PetscCall(PetscMalloc3(net->npore + 1, &net->split_p, net->npore + 1, &net->split_dV, 2 * (net->npore + 1), &net->split_work));
+  if (!net->split_p) PetscCall(PetscMalloc3(net->npore + 1, &net->split_p, net->npore + 1, &net->split_dV, 4 * (net->npore + 1), &net->split_work));
   if (!net->split_valid) {
     PetscCall(PetscArraycpy(net->split_p, net->pressure, net->npore));
     PetscCall(PetscArrayzero(net->split_dV, net->npore));
     net->split_outflow = 0;
     net->split_valid   = PETSC_TRUE;
   }
-  num = net->split_work;
-  den = net->split_work + net->npore;
+  num      = net->split_work;
+  den      = num + net->npore;
+  self     = den + net->npore;
+  self_den = self + net->npore;
   for (PetscInt i = 0; i < net->npore; i++) {
     double dV = 0;
     for (PetscInt k = net->cell_ptr[i]; k < net->cell_ptr[i + 1]; k++) {
@@ -93,32 +95,41 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
     dV *= net->h;
     {
       const double S = net->pore_volume[i] / (net->Kf * dt);
-      num[i] = S * net->split_p[i] - (dV - net->split_dV[i]) / dt;
-      den[i] = S;
+      self[i]     = S * net->split_p[i] - (dV - net->split_dV[i]) / dt;
+      self_den[i] = S;
     }
     net->split_dV[i] = dV;
   }
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnThroat *th = &net->throat[t];
-    const double    g  = PnFlowConductance(net, t);
-    if (g == 0) continue;
-    if (th->q >= 0) {
-      num[th->p] += g * net->split_p[th->q];
-      num[th->q] += g * net->split_p[th->p];
-      den[th->p] += g;
-      den[th->q] += g;
-    } else if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) {
-      num[th->p] += g * net->bc_pressure[-1 - th->q];
-      den[th->p] += g;
+  /* Point-implicit Jacobi sweeps of the step's backward-Euler system (its
+   * own terms self, self_den; neighbours from the previous sweep). The
+   * fluxes of the last sweep (neighbours of the sweep before, new selves)
+   * are not antisymmetric: a step makes dt sum g (p_j,k-1 - p_j,k) of
+   * brine in pore i. With one sweep that telescopes over the steps to one
+   * step's flux of the whole pressure change; more sweeps shrink the
+   * difference of the last two. One sweep moves pressure one pore per step
+   * and lags where pores drain in less than a step (measured: inflow error
+   * 0.54 at one sweep, 0.37 at 3, 0.30 at 30, 0.29 coupled every 10
+   * steps without the split). */
+  for (PetscInt sweep = 0; sweep < net->split_sweeps; sweep++) {
+    PetscCall(PetscArraycpy(num, self, net->npore));
+    PetscCall(PetscArraycpy(den, self_den, net->npore));
+    for (PetscInt t = 0; t < net->nthroat; t++) {
+      const PnThroat *th = &net->throat[t];
+      const double    g  = PnFlowConductance(net, t);
+      if (g == 0) continue;
+      if (th->q >= 0) {
+        num[th->p] += g * net->split_p[th->q];
+        num[th->q] += g * net->split_p[th->p];
+        den[th->p] += g;
+        den[th->q] += g;
+      } else if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) {
+        num[th->p] += g * net->bc_pressure[-1 - th->q];
+        den[th->p] += g;
+      }
     }
+    for (PetscInt i = 0; i < net->npore; i++)
+      if (net->phase[i] == PN_BRINE) net->split_p[i] = num[i] / den[i];
   }
-  /* The sweep's fluxes (old neighbours, new selves) are not antisymmetric:
-   * each step pore i gains -dt sum_j g (p_j,new - p_j,old) more brine than
-   * conservative fluxes would bring it. That telescopes: over any number of
-   * steps the brine made is that of one step's flux change, dt sum g dp
-   * over the whole change dp, whatever the interval. */
-  for (PetscInt i = 0; i < net->npore; i++)
-    if (net->phase[i] == PN_BRINE) net->split_p[i] = num[i] / den[i];
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
     if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE) net->split_outflow += PnFlowConductance(net, t) * (net->split_p[th->p] - net->bc_pressure[-1 - th->q]) * dt;

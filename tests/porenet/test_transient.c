@@ -143,9 +143,10 @@ static void swept_gradient_is_exact_to_first_order(void **state)
 /* The split's per-step drainage on a rigid network (the column of
  * column_error, pressure 1 at its left face): monotone, never above the
  * held pressure nor below 0, and after many steps at the steady state;
- * the brine its sweeps make is at most one step's flux of the whole
- * pressure change, dt sum g (|dp_p| + |dp_q|) over the throats. */
-static void undrained_steps_drain_monotonically(void **state)
+ * with one sweep per step the brine it makes is one step's flux of the
+ * whole pressure change, dt sum g (|dp_p| + |dp_q|) over the throats,
+ * and with more sweeps less. */
+static void undrained_steps(PetscInt sweeps)
 {
   const double  r = 1e-4, gap = 2e-5;
   const PetscInt N = 16;
@@ -153,7 +154,6 @@ static void undrained_steps_drain_monotonically(void **state)
   PnNetwork     net;
   double        box[4], worst = 0, lo = 0, hi = 0, W0, O0, W, O, bound = 0;
   const double *p;
-  (void)state;
   OK(PnPackSquare(r, gap, 2, N + 1, &pack));
   box[0] = pack.disk[0].x;
   box[1] = pack.disk[N].x;
@@ -165,6 +165,7 @@ static void undrained_steps_drain_monotonically(void **state)
   for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, s == PN_SIDE_XMIN ? PN_BC_PRESSURE : PN_BC_NOFLOW, 1));
   OK(PnNetworkSetUp(net));
   assert_int_equal(net->npore, N);
+  net->split_sweeps = sweeps;
   OK(PnNetworkGetBrineVolume(net, &W0, &O0));
   for (int k = 0; k < 20000; k++) {
     OK(PnNetworkStepUndrained(net, pack.disk, 1e-3, &p));
@@ -175,12 +176,19 @@ static void undrained_steps_drain_monotonically(void **state)
   OK(PnNetworkGetBrineVolume(net, &W, &O));
   for (PetscInt t = 0; t < net->nthroat; t++)
     if (net->throat[t].q >= 0) bound += 1e-3 * net->throat_cond[t] * (fabs(p[net->throat[t].p]) + fabs(p[net->throat[t].q])); /* from 0 */
-  print_message("20000 undrained-split steps on a rigid %d-pore column: pressures in [%g, %g], %.2e from the steady state; brine in + out changed by %.3g of one step's flux change\n", (int)N, lo, hi, worst, (W + O - W0 - O0) / bound);
+  print_message("20000 undrained-split steps of %d sweeps on a rigid %d-pore column: pressures in [%g, %g], %.2e from the steady state; brine in + out changed by %.3g of one step's flux change\n", (int)sweeps, (int)N, lo, hi, worst, (W + O - W0 - O0) / bound);
   assert_true(fabs(W + O - W0 - O0) <= bound * (1 + 1e-9));
   assert_true(lo >= 0 && hi <= 1 + 1e-15);
   assert_true(worst < 1e-6);
   OK(PnNetworkDestroy(&net));
   OK(PnPackFree(&pack));
+}
+
+static void undrained_steps_drain_monotonically(void **state)
+{
+  (void)state;
+  undrained_steps(1);
+  undrained_steps(4);
 }
 
 int main(int argc, char **argv)
