@@ -6,10 +6,11 @@
  * instead is conditionally stable: stiff brine pushes a grain through a
  * wall once the interval exceeds the undrained response.
  *
- * The swept volume change is taken to first order in the displacements, with the exact
- * gradient of each cell's swept area (cell polygon minus the grains'
- * sectors) with respect to its grain centres, cached per update. Hull
- * pores' outer regions (-porenet_outer_regions) are not in the gradient. */
+ * The swept volume change is taken to first order in the displacements,
+ * with the exact gradient of each cell's swept area (cell polygon minus
+ * the grains' sectors) with respect to its grain centres, cached per
+ * update. Hull pores' outer regions (-porenet_outer_regions) are not in
+ * the gradient. */
 #include "porenet_impl.h"
 
 /* d(swept area of each cell) / d(centre of each of its grains), 2 per corner. */
@@ -55,7 +56,7 @@ PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept)
 
 /* One DEM step of dt between solves, the disks now at `disks`: each brine
  * pore takes up the change of its swept volume since the last step and
- * relaxes toward its neighbours, one point-implicit Jacobi sweep of the
+ * relaxes toward its neighbours by point-implicit Jacobi sweeps of the
  * backward-Euler step from the previous step's pressures,
  *   (S/dt + sum g) p = S/dt p_old - dV/dt + sum g p_j,  S = V / K_f.
  * The weights are positive, so no pressure leaves the range of its
