@@ -29,6 +29,7 @@ typedef struct {
   double    rate, p_ref, p_hold, at[2];
   double    amount; /* isothermal gas amount as p V (Pa m^3) */
   PetscInt  entered, injector;
+  PetscInt  burst_cap, capped; /* pores one burst may enter (0: all eligible), bursts that hit it */
   PetscInt  broken0; /* bonds broken before the gas */
   double    brine0, brine_error; /* brine in + out of the network at the start; largest change since, over the gas volume */
   double   *xy0;     /* grain centres when the gas started */
@@ -53,11 +54,14 @@ static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
   PetscCall(PetscOptionsReal("-gas_rate", "Injection rate, standard volume per second at -gas_reference_pressure (m^3/s)", NULL, s->rate, &s->rate, NULL));
   PetscCall(PetscOptionsReal("-gas_reference_pressure", "Pressure of the standard volume (Pa)", NULL, s->p_ref, &s->p_ref, NULL));
   PetscCall(PetscOptionsReal("-gas_pressure", "Pressure mode: the gas pressure (Pa); default 2 sigma_v", NULL, s->p_hold, &s->p_hold, NULL));
+  PetscCall(PetscOptionsInt("-gas_burst_cap", "Pores one invasion burst (one per coupling) may enter, in order of the gas pressure each needs; 0: every eligible pore", NULL, s->burst_cap,
+                            &s->burst_cap, NULL));
   PetscCall(PetscOptionsRealArray("-gas_injector", "Injector position as fractions of the sample's width and height", NULL, s->at, &two, NULL));
   PetscOptionsEnd();
   PetscCheck(!strcmp(mode, "rate") || !strcmp(mode, "pressure"), dp->comm, PETSC_ERR_ARG_WRONG, "-gas_mode %s: expected rate or pressure", mode);
   s->rate_mode = !strcmp(mode, "rate") ? PETSC_TRUE : PETSC_FALSE;
   PetscCheck(s->rate > 0 && s->p_ref > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_rate and -gas_reference_pressure must be positive");
+  PetscCheck(s->burst_cap >= 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_burst_cap %" PetscInt_FMT " must be >= 0", s->burst_cap);
   PetscCheck(s->at[0] >= 0 && s->at[0] <= 1 && s->at[1] >= 0 && s->at[1] <= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_injector %g,%g: fractions in [0, 1]", s->at[0], s->at[1]);
   PetscFunctionReturn(0);
 }
@@ -164,8 +168,9 @@ static PetscErrorCode before_solve(DpCoupler dp, void *ctx)
   }
   s->amount += s->p_ref * s->rate * dp->interval * dp->dt;
   PetscCall(set_gas_pressure(dp, s));
-  PetscCall(PnNetworkInvade(dp->net, PETSC_MAX_INT, &n));
+  PetscCall(PnNetworkInvade(dp->net, s->burst_cap ? s->burst_cap : PETSC_MAX_INT, &n));
   s->entered += n;
+  if (s->burst_cap && n == s->burst_cap) s->capped++;
   if (!s->breakthrough) PetscCall(PnNetworkGasAtSide(dp->net, PN_SIDE_YMAX, &s->breakthrough));
   if (s->breakthrough) dp->stop = PETSC_TRUE;
   PetscFunctionReturn(0);
@@ -191,8 +196,8 @@ static PetscErrorCode report(DpCoupler dp, void *ctx)
     for (PetscInt i = 0; i < npore; i++) ngas += phase[i] == PN_GAS, nfill += phase[i] == PN_FILLING;
     fprintf(s->series, "%.9g,%.9g,%" PetscInt_FMT ",%" PetscInt_FMT ",%.9g,%" PetscInt_FMT ",%" PetscInt_FMT "\n", DpCouplerSceneTime(dp), p[s->injector], ngas, nfill, V, dp->nbroken, s->entered);
     fflush(s->series);
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "  gas: p_g %.5g Pa, %" PetscInt_FMT " gas pores, %" PetscInt_FMT " filling, %" PetscInt_FMT " entered%s\n", p[s->injector], ngas, nfill, s->entered,
-                          s->breakthrough ? ", BREAKTHROUGH at the drained top" : ""));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "  gas: p_g %.5g Pa, %" PetscInt_FMT " gas pores, %" PetscInt_FMT " filling, %" PetscInt_FMT " entered, %" PetscInt_FMT " bursts capped%s\n", p[s->injector], ngas,
+                          nfill, s->entered, s->capped, s->breakthrough ? ", BREAKTHROUGH at the drained top" : ""));
   }
   PetscFunctionReturn(0);
 }
@@ -275,9 +280,9 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
     PetscCall(PetscFree(s->xy0));
     PetscCall(PetscPrintf(PETSC_COMM_SELF,
                           "axis_angle_deg=%.4g aspect_ratio=%.4g branches=%" PetscInt_FMT " broken_bonds=%" PetscInt_FMT " invaded_pores=%" PetscInt_FMT
-                          " breakthrough=%d entered=%" PetscInt_FMT " bonds_per_pore=%.4g displacement_over_d=%.4g bond_opened_fraction=%.4g brine_balance=%.3g\n",
+                          " breakthrough=%d entered=%" PetscInt_FMT " bonds_per_pore=%.4g displacement_over_d=%.4g bond_opened_fraction=%.4g brine_balance=%.3g capped_bursts=%" PetscInt_FMT "\n",
                           angle, l2 > 0 ? sqrt(l1 / l2) : INFINITY, branches, broken, n - 1, s->breakthrough ? 1 : 0, s->entered, n > 1 ? (double)broken / (n - 1) : 0.0, moved,
-                          through_broken + through_unbonded ? (double)through_broken / (through_broken + through_unbonded) : 0.0, s->brine_error));
+                          through_broken + through_unbonded ? (double)through_broken / (through_broken + through_unbonded) : 0.0, s->brine_error, s->capped));
   }
   PetscFunctionReturn(0);
 }
