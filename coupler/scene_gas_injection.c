@@ -37,6 +37,8 @@ typedef struct {
   FILE     *series;
 } GasInjection;
 
+extern const DpScene DpSceneGasInjection;
+
 static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
 {
   GasInjection *s        = (GasInjection *)ctx;
@@ -62,6 +64,7 @@ static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
   s->rate_mode = !strcmp(mode, "rate") ? PETSC_TRUE : PETSC_FALSE;
   PetscCheck(s->rate > 0 && s->p_ref > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_rate and -gas_reference_pressure must be positive");
   PetscCheck(s->burst_cap >= 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_burst_cap %" PetscInt_FMT " must be >= 0", s->burst_cap);
+  PetscCheck(dp->scene != &DpSceneGasInjection || !dp->undrained_split, dp->comm, PETSC_ERR_SUP, "-coupler_undrained_split is single-fluid: the membrane's advance moves brine through the transient solves");
   PetscCheck(s->at[0] >= 0 && s->at[0] <= 1 && s->at[1] >= 0 && s->at[1] <= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_injector %g,%g: fractions in [0, 1]", s->at[0], s->at[1]);
   PetscFunctionReturn(0);
 }
