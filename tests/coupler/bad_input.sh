@@ -27,9 +27,14 @@ expect "cannot read the LIGGGHTS input" -dempore_inputs "$tmp/none"
 expect "dem_rmin" -dem_rmin 2e-3 -dem_rmax 1e-3
 expect "drop -porenet_thickness" -porenet_thickness 1e-3
 expect "uniaxial_p_in" -uniaxial_p_in 1e6
+expect "must be a multiple of -coupler_report" -dempore_checkpoint 15000 -coupler_report 10000
+expect "name the checkpoint's .h5 file" -dempore_restart "$tmp/run.restart"
+expect "is single-fluid" -dempore_scene gas-injection -coupler_undrained_split
+expect "-porenet_split_sweeps 0 must be at least 1" -porenet_split_sweeps 0
+expect "-gas_burst_cap -1 must be >= 0" -dempore_scene gas-injection -gas_burst_cap -1
 # -help lists the parameters of every part and exits 0
 out=$("$dempore" -help 2>&1)
-for key in -dem_grains -bond_sigma_t -coupler_interval -porenet_viscosity -uniaxial_p_in -terzaghi_q -gas_rate -porenet_surface_tension -dempore_scene; do
+for key in -dem_grains -bond_sigma_t -coupler_interval -porenet_viscosity -uniaxial_p_in -terzaghi_q -gas_rate -porenet_surface_tension -dempore_scene -dempore_checkpoint -dempore_restart -coupler_undrained_split -gas_burst_cap; do
   grep -q -- "$key" <<<"$out" || { echo "FAIL: -help does not list $key"; fail=1; }
 done
 exit $fail
