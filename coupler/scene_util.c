@@ -50,7 +50,10 @@ static PetscErrorCode pore_volume(DpCoupler dp, PnNetwork *probe, double *V)
     PetscInt      npore;
     for (PetscInt i = 0; i < dp->ngrain; i++) disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
     if (!*probe) {
+      /* the coupled network's options: with -porenet_outer_regions the
+       * volumes include the fluid out to the walls here too */
       PetscCall(PnNetworkCreate(probe));
+      PetscCall(PnNetworkSetFromOptions(*probe));
       PetscCall(PnNetworkSetThickness(*probe, dp->thickness));
       PetscCall(PnNetworkSetBox(*probe, dp->walls.pos));
       PetscCall(PnNetworkSetDisks(*probe, dp->ngrain, disk));
