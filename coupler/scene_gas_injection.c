@@ -9,7 +9,7 @@
  * (one porenet burst); the brine solve then moves the brine that leaves
  * the pores being filled, so the gas advances no faster than the brine
  * drains, and p_g follows the gas volume; both pressures load the grains. The run ends
- * when the gas reaches the drained top (breakthrough) or after
+ * when the gas reaches a drained side (breakthrough) or after
  * -coupler_steps.
  *
  * Mode of invasion, measured at the end: broken bonds per invaded pore,
@@ -30,6 +30,7 @@ typedef struct {
   double    amount; /* isothermal gas amount as p V (Pa m^3) */
   PetscInt  entered, injector;
   PetscInt  burst_cap, capped; /* pores one burst may enter (0: all eligible), bursts that hit it */
+  PetscBool drained_all;       /* every side holds the brine at 0, not only the top */
   PetscInt  broken0; /* bonds broken before the gas */
   double    brine0, brine_error; /* brine in + out of the network at the start; largest change since, over the gas volume */
   double   *xy0;     /* grain centres when the gas started */
@@ -58,6 +59,8 @@ static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
   PetscCall(PetscOptionsReal("-gas_pressure", "Pressure mode: the gas pressure (Pa); default 2 sigma_v", NULL, s->p_hold, &s->p_hold, NULL));
   PetscCall(PetscOptionsInt("-gas_burst_cap", "Pores one invasion burst (one per coupling) may enter, in order of the gas pressure each needs; 0: every eligible pore", NULL, s->burst_cap,
                             &s->burst_cap, NULL));
+  PetscCall(PetscOptionsBool("-gas_drained_all", "Every side of the sample holds the brine at 0 (default: only the top); breakthrough at any side", NULL, s->drained_all, &s->drained_all,
+                             NULL));
   PetscCall(PetscOptionsRealArray("-gas_injector", "Injector position as fractions of the sample's width and height", NULL, s->at, &two, NULL));
   PetscOptionsEnd();
   PetscCheck(!strcmp(mode, "rate") || !strcmp(mode, "pressure"), dp->comm, PETSC_ERR_ARG_WRONG, "-gas_mode %s: expected rate or pressure", mode);
@@ -110,6 +113,11 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
 
   PetscFunctionBeginUser;
   DpSetCell(dp, confined, PN_SIDE_YMAX);
+  /* The brine leaves where it is held: toward the drained top its pressure
+   * gradient lowers the effective stress ahead of the gas, which steers a
+   * fracture there whatever the stresses; drained all round, it has no
+   * preferred side. */
+  for (int side = 0; side < PN_NSIDES && s->drained_all; side++) dp->bc_type[side] = PN_BC_PRESSURE;
   dp->scene_step0 = dp->step;
   PetscCall(DpCouplerFlowStart(dp, 0));
   if (dp->rank == 0) {
@@ -174,7 +182,8 @@ static PetscErrorCode before_solve(DpCoupler dp, void *ctx)
   PetscCall(PnNetworkInvade(dp->net, s->burst_cap ? s->burst_cap : PETSC_MAX_INT, &n));
   s->entered += n;
   if (s->burst_cap && n == s->burst_cap) s->capped++;
-  if (!s->breakthrough) PetscCall(PnNetworkGasAtSide(dp->net, PN_SIDE_YMAX, &s->breakthrough));
+  for (int side = 0; side < PN_NSIDES && !s->breakthrough; side++)
+    if (side == PN_SIDE_YMAX || s->drained_all) PetscCall(PnNetworkGasAtSide(dp->net, (PnSide)side, &s->breakthrough));
   if (s->breakthrough) dp->stop = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
@@ -200,7 +209,7 @@ static PetscErrorCode report(DpCoupler dp, void *ctx)
     fprintf(s->series, "%.9g,%.9g,%" PetscInt_FMT ",%" PetscInt_FMT ",%.9g,%" PetscInt_FMT ",%" PetscInt_FMT "\n", DpCouplerSceneTime(dp), p[s->injector], ngas, nfill, V, dp->nbroken, s->entered);
     fflush(s->series);
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "  gas: p_g %.5g Pa, %" PetscInt_FMT " gas pores, %" PetscInt_FMT " filling, %" PetscInt_FMT " entered, %" PetscInt_FMT " bursts capped%s\n", p[s->injector], ngas,
-                          nfill, s->entered, s->capped, s->breakthrough ? ", BREAKTHROUGH at the drained top" : ""));
+                          nfill, s->entered, s->capped, s->breakthrough ? ", BREAKTHROUGH at a drained side" : ""));
   }
   PetscFunctionReturn(0);
 }

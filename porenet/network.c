@@ -204,9 +204,17 @@ PetscErrorCode PnNetworkSetBonds(PnNetwork net, PetscInt n, const PnBond *bonds)
 
 PetscErrorCode PnNetworkSetBondStates(PnNetwork net, const PetscBool *intact)
 {
+  PetscBool changed = PETSC_FALSE;
+
   PetscFunctionBeginUser;
-  for (PetscInt i = 0; i < net->nbond; i++) net->bond[net->bond_slot[i]].intact = intact[i] ? PETSC_TRUE : PETSC_FALSE;
-  if (net->setup) PetscCall(PnNetworkRefreshConductances(net));
+  for (PetscInt i = 0; i < net->nbond; i++) {
+    PnBond         *b   = &net->bond[net->bond_slot[i]];
+    const PetscBool now = intact[i] ? PETSC_TRUE : PETSC_FALSE;
+    if (b->intact != now) b->intact = now, changed = PETSC_TRUE;
+  }
+  /* a coupler hands the states over every interval; most intervals no
+   * bond breaks, and the update has just refreshed the conductances */
+  if (net->setup && changed) PetscCall(PnNetworkRefreshConductances(net));
   PetscFunctionReturn(0);
 }
 
