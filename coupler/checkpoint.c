@@ -26,7 +26,7 @@ PetscErrorCode DpCheckpointReadBlob(hid_t g, const char *name, void *data, size_
 }
 
 /* The coupler's scalars, in this order in the file's "scalars". */
-enum { CK_STEP, CK_LAST_STEP, CK_SCENE_STEP0, CK_DONE, CK_NBROKEN, CK_NFRAME, CK_STOP, CK_FLOW, CK_NGRAIN, CK_NBOND, CK_INTERVAL, CK_DT, CK_CHECKPOINT, CK_N };
+enum { CK_STEP, CK_LAST_STEP, CK_SCENE_STEP0, CK_DONE, CK_NBROKEN, CK_NFRAME, CK_STOP, CK_FLOW, CK_NGRAIN, CK_NBOND, CK_INTERVAL, CK_DT, CK_CHECKPOINT, CK_SPLIT, CK_N };
 
 static PetscErrorCode restart_file(const char *h5, char *path, size_t len)
 {
@@ -38,18 +38,15 @@ static PetscErrorCode restart_file(const char *h5, char *path, size_t len)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode DpCheckpointWrite(DpCoupler dp, PetscInt done)
+/* Rank 0's part of a checkpoint: the coupler's HDF5 file. */
+static PetscErrorCode write_coupler_state(DpCoupler dp, PetscInt done, const char *h5)
 {
-  char   h5[PETSC_MAX_PATH_LEN], tmp[PETSC_MAX_PATH_LEN + 4], lig[PETSC_MAX_PATH_LEN];
+  char   tmp[PETSC_MAX_PATH_LEN + 4];
   double sc[CK_N];
   hid_t  f, g;
 
   PetscFunctionBeginUser;
-  PetscCall(PetscSNPrintf(h5, sizeof(h5), "%s/checkpoint_%08ld.h5", dp->outdir, dp->step));
-  PetscCall(restart_file(h5, lig, sizeof(lig)));
-  PetscCall(DpCouplerCommand(dp, "write_restart %s", lig));
-  dp->full_setup = PETSC_TRUE;
-  if (dp->rank == 0) {
+  {
     PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", h5));
     f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     PN_H5CHECK(f, "create a checkpoint");
@@ -66,9 +63,10 @@ PetscErrorCode DpCheckpointWrite(DpCoupler dp, PetscInt done)
     sc[CK_INTERVAL]    = (double)dp->interval;
     sc[CK_DT]          = dp->dt;
     sc[CK_CHECKPOINT]  = (double)dp->checkpoint_steps;
+    sc[CK_SPLIT]       = dp->undrained_split ? 1 : 0;
     {
       hsize_t dims[1] = {CK_N};
-      PetscCall(PnH5WriteDataset(f, "scalars", H5T_NATIVE_DOUBLE, 1, dims, sc, "step, last step, scene's first step, scene steps done, broken bonds, frames, stop, flow, grains, bonds, interval, dt, checkpoint interval"));
+      PetscCall(PnH5WriteDataset(f, "scalars", H5T_NATIVE_DOUBLE, 1, dims, sc, "step, last step, scene's first step, scene steps done, broken bonds, frames, stop, flow, grains, bonds, interval, dt, checkpoint interval, undrained split"));
       dims[0] = (hsize_t)dp->ngrain;
       PetscCall(PnH5WriteDataset(f, "radius", H5T_NATIVE_DOUBLE, 1, dims, dp->radius, "m"));
       dims[0] = 2 * (hsize_t)dp->ngrain;
@@ -96,6 +94,24 @@ PetscErrorCode DpCheckpointWrite(DpCoupler dp, PetscInt done)
     PN_H5CHECK(H5Fclose(f), "close the checkpoint");
     PetscCheck(rename(tmp, h5) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot rename %s to %s", tmp, h5);
   }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpCheckpointWrite(DpCoupler dp, PetscInt done)
+{
+  char h5[PETSC_MAX_PATH_LEN], lig[PETSC_MAX_PATH_LEN];
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscSNPrintf(h5, sizeof(h5), "%s/checkpoint_%08ld.h5", dp->outdir, dp->step));
+  PetscCall(restart_file(h5, lig, sizeof(lig)));
+  /* Rank 0 writes every bond; between couplings it holds only its own up
+   * to date. Every rank holding a bond has the same state, so this leaves
+   * the run as it was. */
+  if (dp->size > 1) PetscCall(DpCouplerSyncBonds(dp));
+  PetscCall(DpCouplerCommand(dp, "write_restart %s", lig));
+  dp->full_setup = PETSC_TRUE;
+  /* a rank-0 failure (a full disk) must not leave the others waiting */
+  if (dp->rank == 0) PetscCallAbort(dp->comm, write_coupler_state(dp, done, h5));
   PetscCall(PetscPrintf(dp->comm, "dempore: checkpoint %s (continue with -dempore_restart %s)\n", h5, h5));
   PetscFunctionReturn(0);
 }
@@ -104,21 +120,35 @@ PetscErrorCode DpCheckpointRead(DpCoupler dp)
 {
   char   lig[PETSC_MAX_PATH_LEN], scene[sizeof(dp->scene_name)];
   double sc[CK_N];
+  int    opened = 0; /* rank 0: 0 no LIGGGHTS file, 1 no HDF5 file, 2 both open */
 
   PetscFunctionBeginUser;
   PetscCall(restart_file(dp->restart, lig, sizeof(lig)));
   if (dp->rank == 0) {
     FILE *fp = fopen(lig, "r");
-    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "-dempore_restart: cannot read LIGGGHTS's restart file %s that goes with %s", lig, dp->restart);
-    fclose(fp);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* our message, not HDF5's stack */
-    dp->restart_h5 = H5Fopen(dp->restart, H5F_ACC_RDONLY, H5P_DEFAULT);
-    PetscCheck(dp->restart_h5 >= 0, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "-dempore_restart: cannot open the checkpoint %s", dp->restart);
-    PetscCall(PnH5ReadDataset(dp->restart_h5, "scalars", H5T_NATIVE_DOUBLE, CK_N, sc));
-    PetscCall(DpCheckpointReadBlob(dp->restart_h5, "scene_name", scene, sizeof(scene)));
+    opened   = fp ? 1 : 0;
+    if (fp) {
+      H5E_auto2_t handler;
+      void       *data;
+      fclose(fp);
+      H5Eget_auto2(H5E_DEFAULT, &handler, &data);
+      H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* our message, not HDF5's stack */
+      dp->restart_h5 = H5Fopen(dp->restart, H5F_ACC_RDONLY, H5P_DEFAULT);
+      H5Eset_auto2(H5E_DEFAULT, handler, data);
+      opened = dp->restart_h5 >= 0 ? 2 : 1;
+    }
+  }
+  PetscCallMPI(MPI_Bcast(&opened, 1, MPI_INT, 0, dp->comm));
+  PetscCheck(opened > 0, dp->comm, PETSC_ERR_FILE_OPEN, "-dempore_restart: cannot read LIGGGHTS's restart file %s that goes with %s", lig, dp->restart);
+  PetscCheck(opened > 1, dp->comm, PETSC_ERR_FILE_OPEN, "-dempore_restart: cannot open the checkpoint %s", dp->restart);
+  if (dp->rank == 0) {
+    PetscCallAbort(dp->comm, PnH5ReadDataset(dp->restart_h5, "scalars", H5T_NATIVE_DOUBLE, CK_N, sc));
+    PetscCallAbort(dp->comm, DpCheckpointReadBlob(dp->restart_h5, "scene_name", scene, sizeof(scene)));
   }
   PetscCallMPI(MPI_Bcast(sc, CK_N, MPI_DOUBLE, 0, dp->comm));
   PetscCallMPI(MPI_Bcast(scene, sizeof(scene), MPI_CHAR, 0, dp->comm));
+  PetscCheck((sc[CK_SPLIT] != 0) == (dp->undrained_split == PETSC_TRUE), dp->comm, PETSC_ERR_ARG_INCOMP, "-dempore_restart %s was written %s -coupler_undrained_split: restart with the options of the run that wrote it",
+             dp->restart, sc[CK_SPLIT] != 0 ? "with" : "without");
   PetscCheck(!strcmp(scene, dp->scene_name) && (PetscInt)sc[CK_NGRAIN] == dp->ngrain && (PetscInt)sc[CK_INTERVAL] == dp->interval && sc[CK_DT] == dp->dt, dp->comm,
              PETSC_ERR_ARG_INCOMP,
              "-dempore_restart %s was written by scene %s with %" PetscInt_FMT " grains, interval %" PetscInt_FMT ", dt %g; these options give %s, %" PetscInt_FMT ", %" PetscInt_FMT
@@ -143,15 +173,15 @@ PetscErrorCode DpCheckpointRead(DpCoupler dp)
   if (dp->rank == 0) {
     const hid_t f = dp->restart_h5;
     dp->nframe    = (PetscInt)sc[CK_NFRAME];
-    PetscCall(PetscMalloc1(dp->nframe + 1, &dp->frame_time));
-    PetscCall(PetscMalloc1(dp->nframe + 1, &dp->frame_npore));
-    PetscCall(PnH5ReadDataset(f, "frame_time", H5T_NATIVE_DOUBLE, (size_t)dp->nframe, dp->frame_time));
-    PetscCall(PnH5ReadDataset(f, "frame_npore", PN_H5T_PETSCINT, (size_t)dp->nframe, dp->frame_npore));
-    PetscCall(PnH5ReadDataset(f, "radius", H5T_NATIVE_DOUBLE, (size_t)dp->ngrain, dp->radius));
-    PetscCall(PnH5ReadDataset(f, "pore_force", H5T_NATIVE_DOUBLE, 2 * (size_t)dp->ngrain, dp->pore_force));
-    PetscCall(PnH5ReadDataset(f, "dem_box", H5T_NATIVE_DOUBLE, 4, dp->dem_box));
-    PetscCall(DpCheckpointReadBlob(f, "walls", &dp->walls, sizeof(dp->walls)));
-    PetscCall(DpCheckpointReadBlob(f, "bonds", dp->bond, sizeof(DpBond) * (size_t)dp->nbond));
+    PetscCallAbort(dp->comm, PetscMalloc1(dp->nframe + 1, &dp->frame_time));
+    PetscCallAbort(dp->comm, PetscMalloc1(dp->nframe + 1, &dp->frame_npore));
+    PetscCallAbort(dp->comm, PnH5ReadDataset(f, "frame_time", H5T_NATIVE_DOUBLE, (size_t)dp->nframe, dp->frame_time));
+    PetscCallAbort(dp->comm, PnH5ReadDataset(f, "frame_npore", PN_H5T_PETSCINT, (size_t)dp->nframe, dp->frame_npore));
+    PetscCallAbort(dp->comm, PnH5ReadDataset(f, "radius", H5T_NATIVE_DOUBLE, (size_t)dp->ngrain, dp->radius));
+    PetscCallAbort(dp->comm, PnH5ReadDataset(f, "pore_force", H5T_NATIVE_DOUBLE, 2 * (size_t)dp->ngrain, dp->pore_force));
+    PetscCallAbort(dp->comm, PnH5ReadDataset(f, "dem_box", H5T_NATIVE_DOUBLE, 4, dp->dem_box));
+    PetscCallAbort(dp->comm, DpCheckpointReadBlob(f, "walls", &dp->walls, sizeof(dp->walls)));
+    PetscCallAbort(dp->comm, DpCheckpointReadBlob(f, "bonds", dp->bond, sizeof(DpBond) * (size_t)dp->nbond));
   }
   PetscCallMPI(MPI_Bcast(dp->radius, (int)dp->ngrain, MPI_DOUBLE, 0, dp->comm));
   PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
@@ -171,27 +201,34 @@ PetscErrorCode DpCheckpointRead(DpCoupler dp)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode DpCheckpointRestoreRun(DpCoupler dp)
+/* Rank 0: the network and the scene from the checkpoint. */
+static PetscErrorCode restore_rank0(DpCoupler dp)
 {
   hid_t g;
 
   PetscFunctionBeginUser;
-  if (dp->rank == 0) {
-    if (dp->flow) {
-      PetscCall(PetscMalloc1(dp->ngrain, &dp->disk));
-      PetscCall(DpCheckpointReadBlob(dp->restart_h5, "disks", dp->disk, sizeof(PnDisk) * (size_t)dp->ngrain));
-      PetscCall(DpCouplerNetworkBonds(dp, PETSC_TRUE));
-      g = H5Gopen2(dp->restart_h5, "network", H5P_DEFAULT);
-      PN_H5CHECK(g, "open the checkpoint's /network");
-      PetscCall(PnNetworkSetUpFromCheckpoint(dp->net, g));
-      H5Gclose(g);
-    }
-    g = H5Gopen2(dp->restart_h5, "scene", H5P_DEFAULT);
-    PN_H5CHECK(g, "open the checkpoint's /scene");
-    PetscCall(dp->scene->restore(dp, dp->scene_ctx, g));
+  if (dp->flow) {
+    PetscCall(PetscMalloc1(dp->ngrain, &dp->disk));
+    PetscCall(DpCheckpointReadBlob(dp->restart_h5, "disks", dp->disk, sizeof(PnDisk) * (size_t)dp->ngrain));
+    PetscCall(DpCouplerNetworkBonds(dp, PETSC_TRUE));
+    g = H5Gopen2(dp->restart_h5, "network", H5P_DEFAULT);
+    PN_H5CHECK(g, "open the checkpoint's /network");
+    PetscCall(PnNetworkSetUpFromCheckpoint(dp->net, g));
     H5Gclose(g);
-    H5Fclose(dp->restart_h5);
-    dp->restart_h5 = 0;
   }
+  g = H5Gopen2(dp->restart_h5, "scene", H5P_DEFAULT);
+  PN_H5CHECK(g, "open the checkpoint's /scene");
+  PetscCall(dp->scene->restore(dp, dp->scene_ctx, g));
+  H5Gclose(g);
+  H5Fclose(dp->restart_h5);
+  dp->restart_h5 = 0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DpCheckpointRestoreRun(DpCoupler dp)
+{
+  PetscFunctionBeginUser;
+  /* a corrupt file or options the scene refuses stop every rank */
+  if (dp->rank == 0) PetscCallAbort(dp->comm, restore_rank0(dp));
   PetscFunctionReturn(0);
 }

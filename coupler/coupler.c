@@ -244,7 +244,7 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
  * rank holding a bond computes the same state. A rank that starts holding
  * a bond at a reneighbouring would have a stale copy: there the state is
  * taken from the rank that owned grain a at the previous step. */
-static PetscErrorCode sync_bonds(DpCoupler dp)
+PetscErrorCode DpCouplerSyncBonds(DpCoupler dp)
 {
   double *buf;
 
@@ -267,7 +267,7 @@ static PetscErrorCode step_bonds(DpCoupler dp, const LbAtoms *at, double **fext,
   PetscInt broken = 0;
 
   PetscFunctionBeginUser;
-  if (dp->size > 1 && at->neighbor_ago == 0 && step_dt > 0) PetscCall(sync_bonds(dp));
+  if (dp->size > 1 && at->neighbor_ago == 0 && step_dt > 0) PetscCall(DpCouplerSyncBonds(dp));
   for (PetscInt k = 0; k < dp->nbond; k++) {
     DpBond          *b  = &dp->bond[k];
     const int        ia = lb_atom_map(dp->lmp, b->a + 1), ib = lb_atom_map(dp->lmp, b->b + 1);
@@ -298,7 +298,7 @@ static PetscErrorCode step_bonds(DpCoupler dp, const LbAtoms *at, double **fext,
     broken += b->broken ? 1 : 0;
   }
   /* On several ranks a rank may not have seen a bond of another break yet:
-   * the count is taken after each synchronisation instead (sync_bonds). */
+   * the count is taken after each synchronisation instead (DpCouplerSyncBonds). */
   if (dp->size == 1) dp->nbroken = broken;
   PetscFunctionReturn(0);
 }
@@ -428,7 +428,7 @@ static PetscErrorCode step(DpCoupler dp, long ntimestep, double **fext)
   if (dp->flow && advance && (ntimestep - dp->scene_step0) % dp->interval == 0) {
     /* The network (rank 0) gates on every bond's state now, including the
      * bonds only other ranks hold. */
-    if (dp->size > 1) PetscCall(sync_bonds(dp));
+    if (dp->size > 1) PetscCall(DpCouplerSyncBonds(dp));
     PetscCall(couple(dp, PETSC_FALSE));
   } else if (dp->flow && advance && dp->undrained_split) PetscCall(undrained_step(dp, at.dt));
   if (dp->flow)

@@ -119,6 +119,8 @@ PetscErrorCode DpCheckpointReadBlob(hid_t g, const char *name, void *data, size_
 /* LIGGGHTS: run a command (printf-style); open the instance on a data or restart file. */
 PetscErrorCode DpCouplerCommand(DpCoupler dp, const char *fmt, ...);
 PetscErrorCode DpCouplerOpenLiggghts(DpCoupler dp, const char *read_command, const char *file);
+/* Every rank's bonds from the ranks that hold them (collective). */
+PetscErrorCode DpCouplerSyncBonds(DpCoupler dp);
 /* Hand the network its bonds: the list (first) or their intact flags. */
 PetscErrorCode DpCouplerNetworkBonds(DpCoupler dp, PetscBool first);
 

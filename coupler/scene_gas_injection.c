@@ -135,6 +135,13 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
       if (d < best) best = d, s->injector = i;
     }
     PetscCall(PnNetworkSetPhase(dp->net, s->injector, PN_GAS));
+    for (int side = 0; side < PN_NSIDES; side++) {
+      PetscBool touches;
+      if (side != PN_SIDE_YMAX && !s->drained_all) continue;
+      PetscCall(PnNetworkGasAtSide(dp->net, (PnSide)side, &touches));
+      PetscCheck(!touches, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-gas_injector %g,%g: the injector pore touches the drained %s side; move it inside", s->at[0], s->at[1],
+                 PnSideNames[side]);
+    }
     s->amount = 0; /* the injector starts at the brine's pressure, 0 */
     PetscCall(set_gas_pressure(dp, s));
     s->broken0 = dp->nbroken;
@@ -320,8 +327,10 @@ static PetscErrorCode restore(DpCoupler dp, void *ctx, hid_t g)
 
   PetscFunctionBeginUser;
   PetscCall(DpCheckpointReadBlob(g, "state", &saved, sizeof(saved)));
-  PetscCheck(saved.rate_mode == s->rate_mode && saved.rate == s->rate && saved.p_hold == s->p_hold, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP,
-             "-dempore_restart: the checkpoint's gas control (-gas_mode, -gas_rate, -gas_pressure) differs from these options");
+  PetscCheck(saved.rate_mode == s->rate_mode && saved.rate == s->rate && saved.p_hold == s->p_hold && saved.p_ref == s->p_ref && saved.burst_cap == s->burst_cap &&
+               saved.drained_all == s->drained_all && saved.at[0] == s->at[0] && saved.at[1] == s->at[1],
+             PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP,
+             "-dempore_restart: the checkpoint's gas options (-gas_mode, -gas_rate, -gas_pressure, -gas_reference_pressure, -gas_burst_cap, -gas_drained_all, -gas_injector) differ from these");
   *s = saved;
   PetscCall(PetscMalloc1(2 * dp->ngrain, &s->xy0));
   PetscCall(DpCheckpointReadBlob(g, "xy0", s->xy0, 2 * sizeof(double) * (size_t)dp->ngrain));

@@ -197,6 +197,7 @@ PetscErrorCode DpTableRestore(hid_t g, const char *name, DpTable *t)
 
   PetscFunctionBeginUser;
   PetscCall(PnH5DatasetSize(g, name, &n));
+  PetscCheck(n % (size_t)t->ncol == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "checkpoint: %s has %zu values, not rows of %" PetscInt_FMT, name, n, t->ncol);
   t->nrow = t->cap = (PetscInt)(n / (size_t)t->ncol);
   PetscCall(PetscMalloc1(n + 1, &t->v));
   PetscCall(PnH5ReadDataset(g, name, H5T_NATIVE_DOUBLE, n, t->v));

@@ -226,7 +226,10 @@ static PetscErrorCode apply_parameters(PnNetwork net)
   net->pc_age = net->pc_reuse_max;
   if (!net->setup) PetscFunctionReturn(0);
   if (net->cpar.thickness != net->h)
-    for (PetscInt i = 0; i < net->npore; i++) net->volume_prev[i] *= net->h / net->cpar.thickness;
+    for (PetscInt i = 0; i < net->npore; i++) {
+      net->volume_prev[i] *= net->h / net->cpar.thickness;
+      if (net->split_valid) net->split_dV[i] *= net->h / net->cpar.thickness;
+    }
   net->cpar.thickness = net->h;
   net->cpar.viscosity = net->mu;
   PetscCall(PnNetworkComputeGeometry(net));
@@ -677,6 +680,7 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
   PetscFunctionBeginUser;
   if (!info) info = &dummy;
   PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before PnNetworkUpdate()");
+  PetscCheck(!net->split_valid, PETSC_COMM_SELF, PETSC_ERR_ORDER, "the undrained split has stepped since the last solve: PnNetworkCommitUndrained() before PnNetworkUpdate()");
   PetscCall(check_disks(net->ngrain, disks));
   PetscCall(check_in_box(net, disks));
   PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
