@@ -56,11 +56,13 @@ add_test(NAME dempore_gas_interval COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gas_
 set_tests_properties(dempore_gas_interval PROPERTIES TIMEOUT 300)
 
 # A run continued from a checkpoint repeats the unbroken run bit for bit:
-# gas injection on one rank and on two, and the uniaxial flow test.
-foreach(ranks 1 2)
-  add_test(NAME dempore_restart_gas_np${ranks} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARGET_FILE:dempore> ${ranks} 20000
-           -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts -coupler_steps 60000)
-endforeach()
+# gas injection on one rank and on two, and the uniaxial flow test. On two
+# ranks coupled every 7 steps, so that the checkpoints fall between
+# couplings, where only the ranks holding a bond have its state.
+add_test(NAME dempore_restart_gas_np1 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARGET_FILE:dempore> 1 20000
+         -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts -coupler_steps 60000)
+add_test(NAME dempore_restart_gas_np2 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARGET_FILE:dempore> 2 20000
+         -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts -coupler_steps 60000 -coupler_interval 7)
 add_test(NAME dempore_restart_uniaxial COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARGET_FILE:dempore> 1 30000
          -dem_grains 200 -dem_youngs 1e8 -porenet_viscosity 0.02 -coupler_steps 100000 -coupler_report 10000 -uniaxial_drained_steps 20000)
 set_tests_properties(dempore_restart_gas_np1 dempore_restart_gas_np2 dempore_restart_uniaxial PROPERTIES TIMEOUT 300)
