@@ -3,8 +3,9 @@
 # coupling intervals of 1000, 100, 10 and 1 DEM steps, and with the
 # undrained split (-coupler_undrained_split) at 1000, 100 and 10. Prints one
 # row per run: wall time, the coupler's share, and the errors against 1D
-# diffusion. Choose the runs with INTERVALS="10 100:split" (N:split for the
-# split).
+# diffusion; writes $out/coupling_interval.png (inflow and outflow of every
+# run against 1D diffusion). Choose the runs with INTERVALS="10 100:split"
+# (N:split for the split).
 #   cases/coupling_interval/run.sh [dempore options]  -> table on stdout, runs in out/
 source "$(dirname "$0")/../dempore_case.sh"
 printf "%-12s %9s %9s %9s %9s %9s %9s\n" interval wall_s coupler err_qin err_qout err_p c_fit/c
@@ -26,3 +27,6 @@ for run in ${INTERVALS:-1000 100 10 1 1000:split 100:split 10:split}; do
   awk -v n="${run/:/ }" -v t="$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" -v share="$share" -v ei="$(get err_qin)" -v eo="$(get err_qout)" \
     -v ep="$(get err_p)" -v cf="$(get c_fit)" -v c="$(get c)" 'BEGIN { printf "%-12s %9.1f %9s %9.4f %9.4f %9.4f %9.4f\n", n, t, share, ei, eo, ep, cf / c }'
 done
+runs=()
+for run in ${INTERVALS:-1000 100 10 1 1000:split 100:split 10:split}; do runs+=("interval_${run/:/_}"); done
+/usr/bin/python3 "$here/plot.py" "$out" "${runs[@]}"
