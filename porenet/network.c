@@ -338,7 +338,7 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
     if (set) PetscCall(PnEntryLawFind(law, &net->entry_law));
     PetscCall(PnNetworkSetCapillary(net, net->cap.surface_tension, theta * PETSC_PI / 180));
   }
-  PetscCall(PetscOptionsInt("-porenet_split_sweeps", "Undrained split of a coupling: point-implicit Jacobi sweeps per DEM step", NULL, net->split_sweeps, &net->split_sweeps, NULL));
+  PetscCall(PetscOptionsInt("-porenet_split_sweeps", "Undrained split of a coupling: point-implicit symmetric Gauss-Seidel sweeps per DEM step", NULL, net->split_sweeps, &net->split_sweeps, NULL));
   PetscCheck(net->split_sweeps >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_split_sweeps %" PetscInt_FMT " must be at least 1", net->split_sweeps);
   PetscCall(PetscOptionsBool("-porenet_outer_regions", "The hull pores also hold the fluid between the hull and the box (experimental: its share changes in jumps when the hull changes, which was measured to destabilise a coupled run)", NULL, net->outer_regions,
                              &net->outer_regions, NULL));

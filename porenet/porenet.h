@@ -104,7 +104,7 @@ PetscErrorCode PnNetworkComputeForcesFrom(PnNetwork net, const double *p, double
  * DEM step of dt with the disks now at `disks` (moved from where the last
  * update put them). Each brine pore takes up the change of its swept
  * volume (to first order in the displacements) and drains toward its
- * neighbours by -porenet_split_sweeps point-implicit Jacobi sweeps of the
+ * neighbours by -porenet_split_sweeps point-implicit Gauss-Seidel sweeps of the
  * backward-Euler step, starting from the last solve's pressures; gas pores
  * keep theirs (filling pores are refused). Returns the pressures (owned by the network, valid until
  * the next call or solve). O(corners). */

@@ -57,7 +57,7 @@ struct _p_PnNetwork {
   /* undrained split between solves (undrained.c): pressures, each pore's
    * swept volume change at the last step, scratch; valid until a solve */
   double   *split_p, *split_dV, *split_work;
-  PetscInt  split_sweeps; /* Jacobi sweeps per step */
+  PetscInt  split_sweeps; /* Gauss-Seidel sweeps per step, alternating direction */
   double    split_outflow; /* brine out through the held sides over the split's steps (m^3) */
   PetscBool split_valid;
   double *exterior_force; /* hull throat: force per unit p h on its grains' outer arcs, a then b, 4 per throat */

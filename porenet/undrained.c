@@ -56,8 +56,8 @@ PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept)
 
 /* One DEM step of dt between solves, the disks now at `disks`: each brine
  * pore takes up the change of its swept volume since the last step and
- * relaxes toward its neighbours by point-implicit Jacobi sweeps of the
- * backward-Euler step from the previous step's pressures,
+ * relaxes toward its neighbours by point-implicit Gauss-Seidel sweeps of
+ * the backward-Euler step from the previous step's pressures,
  *   (S/dt + sum g) p = S/dt p_old - dV/dt + sum g p_j,  S = V / K_f.
  * The weights are positive, so no pressure leaves the range of its
  * neighbours' and its own plus what its compression adds: stable at any dt.
@@ -68,7 +68,7 @@ PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept)
 PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double dt, const double **p)
 {
   const double *G;
-  double       *num, *den, *self, *self_den;
+  double       *self, *self_den;
 
   PetscFunctionBeginUser;
   PetscCheck(net->Kf > 0 && PetscIsNormalReal(net->Kf) && dt > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
@@ -76,16 +76,14 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
   PetscCall(PnNetworkGetSweptGradient(net, &G));
   for (PetscInt i = 0; i < net->npore; i++)
     PetscCheck(net->phase[i] != PN_FILLING, PETSC_COMM_SELF, PETSC_ERR_SUP, "the undrained split is for brine and gas pores; a filling pore's brine leaves through the transient solves");
-  if (!net->split_p) PetscCall(PetscMalloc3(net->npore + 1, &net->split_p, net->npore + 1, &net->split_dV, 4 * (net->npore + 1), &net->split_work));
+  if (!net->split_p) PetscCall(PetscMalloc3(net->npore + 1, &net->split_p, net->npore + 1, &net->split_dV, 2 * (net->npore + 1), &net->split_work));
   if (!net->split_valid) {
     PetscCall(PetscArraycpy(net->split_p, net->pressure, net->npore));
     PetscCall(PetscArrayzero(net->split_dV, net->npore));
     net->split_outflow = 0;
     net->split_valid   = PETSC_TRUE;
   }
-  num      = net->split_work;
-  den      = num + net->npore;
-  self     = den + net->npore;
+  self     = net->split_work;
   self_den = self + net->npore;
   for (PetscInt i = 0; i < net->npore; i++) {
     double dV = 0;
@@ -101,36 +99,33 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
     }
     net->split_dV[i] = dV;
   }
-  /* Point-implicit Jacobi sweeps of the step's backward-Euler system (its
-   * own terms self, self_den; neighbours from the previous sweep). The
-   * fluxes of the last sweep (neighbours of the sweep before, new selves)
-   * are not antisymmetric: a step makes dt sum g (p_j,k-1 - p_j,k) of
-   * brine in pore i. With one sweep that telescopes over the steps to one
-   * step's flux of the whole pressure change; more sweeps shrink the
-   * difference of the last two. One sweep moves pressure one pore per step
-   * and lags where pores drain in less than a step (measured: inflow error
-   * 0.54 at one sweep, 0.37 at 3, 0.30 at 30, 0.29 coupled every 10
-   * steps without the split). */
-  for (PetscInt sweep = 0; sweep < net->split_sweeps; sweep++) {
-    PetscCall(PetscArraycpy(num, self, net->npore));
-    PetscCall(PetscArraycpy(den, self_den, net->npore));
-    for (PetscInt t = 0; t < net->nthroat; t++) {
-      const PnThroat *th = &net->throat[t];
-      const double    g  = PnFlowConductance(net, t);
-      if (g == 0) continue;
-      if (th->q >= 0) {
-        num[th->p] += g * net->split_p[th->q];
-        num[th->q] += g * net->split_p[th->p];
-        den[th->p] += g;
-        den[th->q] += g;
-      } else if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) {
-        num[th->p] += g * net->bc_pressure[-1 - th->q];
-        den[th->p] += g;
+  /* Point-implicit symmetric Gauss-Seidel sweeps of the step's
+   * backward-Euler system (its own terms self, self_den; every neighbour
+   * at its latest value; the sweeps alternate direction). The fluxes of
+   * the last sweep are not antisymmetric: where a neighbour j is updated
+   * after pore i, a step makes dt g (p_j,before - p_j,after) of brine in i.
+   * With one sweep that telescopes over the steps to one step's flux of
+   * the whole pressure change; more sweeps shrink it. One sweep moves
+   * pressure only so far per step and lags where pores drain in less than
+   * a step (measured with Jacobi sweeps: inflow error 0.54 at one sweep,
+   * 0.37 at 3, 0.30 at 30, 0.29 coupled every 10 steps without the split). */
+  for (PetscInt sweep = 0; sweep < net->split_sweeps; sweep++)
+    for (PetscInt k = 0; k < net->npore; k++) {
+      const PetscInt i = sweep % 2 ? net->npore - 1 - k : k;
+      double         n = self[i], d = self_den[i];
+      if (net->phase[i] != PN_BRINE) continue;
+      for (PetscInt c = net->cell_ptr[i]; c < net->cell_ptr[i + 1]; c++) {
+        const PetscInt  t  = net->corner_throat_next[c];
+        const PnThroat *th = &net->throat[t];
+        const double    g  = PnFlowConductance(net, t);
+        if (g == 0) continue;
+        if (th->q >= 0) n += g * net->split_p[th->p == i ? th->q : th->p];
+        else if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) n += g * net->bc_pressure[-1 - th->q];
+        else continue;
+        d += g;
       }
+      net->split_p[i] = n / d;
     }
-    for (PetscInt i = 0; i < net->npore; i++)
-      if (net->phase[i] == PN_BRINE) net->split_p[i] = num[i] / den[i];
-  }
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
     if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE) net->split_outflow += PnFlowConductance(net, t) * (net->split_p[th->p] - net->bc_pressure[-1 - th->q]) * dt;
