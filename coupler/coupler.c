@@ -343,7 +343,10 @@ static void gathered_disks(DpCoupler dp)
 /* Positions -> network -> pressures -> forces, on rank 0; forces to all. */
 static PetscErrorCode couple(DpCoupler dp, PetscBool first)
 {
+  PetscLogDouble t0, t1;
+
   PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
   PetscCall(PetscLogEventBegin(DP_EVENT_COUPLE, 0, 0, 0, 0));
   lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
   if (dp->rank == 0) {
@@ -371,6 +374,8 @@ static PetscErrorCode couple(DpCoupler dp, PetscBool first)
   PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
   dp->timers.couplings++;
   PetscCall(PetscLogEventEnd(DP_EVENT_COUPLE, 0, 0, 0, 0));
+  PetscCall(PetscTime(&t1));
+  dp->timers.network += t1 - t0;
   PetscFunctionReturn(0);
 }
 
@@ -378,7 +383,10 @@ static PetscErrorCode couple(DpCoupler dp, PetscBool first)
  * step's motion, as forces on every rank. */
 static PetscErrorCode undrained_step(DpCoupler dp, double step_dt)
 {
+  PetscLogDouble t0, t1;
+
   PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
   PetscCall(PetscLogEventBegin(DP_EVENT_SPLIT, 0, 0, 0, 0));
   lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
   if (dp->rank == 0) {
@@ -389,6 +397,8 @@ static PetscErrorCode undrained_step(DpCoupler dp, double step_dt)
   }
   PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
   PetscCall(PetscLogEventEnd(DP_EVENT_SPLIT, 0, 0, 0, 0));
+  PetscCall(PetscTime(&t1));
+  dp->timers.network += t1 - t0;
   PetscFunctionReturn(0);
 }
 
@@ -741,10 +751,11 @@ PetscErrorCode DpCouplerRun(DpCoupler dp)
     PetscCall(DpCouplerRunSteps(dp, n));
     done += n;
     couplings = dp->timers.couplings - t0.couplings;
-    PetscCall(PetscPrintf(dp->comm, "t %10.4e s  step %8ld  ksp its/coupling %5.1f  broken bonds %6" PetscInt_FMT "  %.3g ms/coupling step  coupler %4.1f%%\n",
+    PetscCall(PetscPrintf(dp->comm, "t %10.4e s  step %8ld  ksp its/coupling %5.1f  broken bonds %6" PetscInt_FMT "  %.3g ms/coupling step  coupler %4.1f%%  network %4.1f%%\n",
                           DpCouplerSceneTime(dp), dp->step, couplings ? (double)(dp->timers.ksp_its - t0.ksp_its) / couplings : 0.0, dp->nbroken,
                           couplings ? 1e3 * (dp->timers.total - t0.total) / couplings : 0.0,
-                          100 * (dp->timers.coupler - t0.coupler) / PetscMax(1e-30, dp->timers.total - t0.total)));
+                          100 * (dp->timers.coupler - t0.coupler) / PetscMax(1e-30, dp->timers.total - t0.total),
+                          100 * (dp->timers.network - t0.network) / PetscMax(1e-30, dp->timers.total - t0.total)));
     if (dp->scene->report) PetscCall(dp->scene->report(dp, dp->scene_ctx));
     PetscCall(DpOutputFrame(dp));
     PetscCallMPI(MPI_Bcast(&dp->stop, 1, MPIU_BOOL, 0, dp->comm));

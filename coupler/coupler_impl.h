@@ -32,7 +32,7 @@ PetscErrorCode DpSceneFind(const char *name, const DpScene **scene);
 PetscErrorCode DpSceneHelpAll(DpCoupler dp);
 
 typedef struct {
-  PetscLogDouble total, coupler; /* wall seconds: the whole step loop, the coupler's share */
+  PetscLogDouble total, coupler, network; /* wall seconds: the whole step loop, the coupler's callback in it, the pore network's part of that */
   PetscInt       couplings, ksp_its;
 } DpTimers;
 
