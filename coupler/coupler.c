@@ -340,65 +340,74 @@ static void gathered_disks(DpCoupler dp)
   for (PetscInt i = 0; i < dp->ngrain; i++) dp->disk[i] = (PnDisk){.x = dp->gather[3 * i], .y = dp->gather[3 * i + 1], .r = dp->radius[i]};
 }
 
-/* Positions -> network -> pressures -> forces, on rank 0; forces to all. */
-static PetscErrorCode couple(DpCoupler dp, PetscBool first)
+/* A pore-network stage, collective: the grains gathered, rank0 (on rank 0)
+ * turns them into pore forces, which reach every rank; timed as the
+ * network's share and logged as event ev. */
+static PetscErrorCode network_stage(DpCoupler dp, PetscLogEvent ev, PetscErrorCode (*rank0)(DpCoupler, const void *), const void *arg)
 {
   PetscLogDouble t0, t1;
 
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&t0));
-  PetscCall(PetscLogEventBegin(DP_EVENT_COUPLE, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(ev, 0, 0, 0, 0));
   lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
   if (dp->rank == 0) {
     gathered_disks(dp);
-    PetscCall(PnNetworkSetBox(dp->net, dp->walls.pos));
-    if (first) {
-      PetscCall(PnNetworkSetDisks(dp->net, dp->ngrain, dp->disk));
-      PetscCall(DpCouplerNetworkBonds(dp, PETSC_TRUE));
-      PetscCall(PnNetworkSetUp(dp->net));
-    } else {
-      PetscInt its;
-      /* With the undrained split the brine has been stepped with the grains
-       * up to the previous step: the solve is the interval's last step, and
-       * implicit, so the pressure everywhere answers the network as a whole. */
-      if (dp->undrained_split) PetscCall(PnNetworkCommitUndrained(dp->net));
-      PetscCall(PnNetworkUpdate(dp->net, dp->disk, NULL));
-      PetscCall(DpCouplerNetworkBonds(dp, PETSC_FALSE));
-      if (dp->scene->before_solve) PetscCall(dp->scene->before_solve(dp, dp->scene_ctx));
-      PetscCall(PnNetworkSolveTransient(dp->net, (dp->undrained_split ? 1 : dp->interval) * dp->dt));
-      PetscCall(PnNetworkGetSolveInfo(dp->net, &its, NULL));
-      dp->timers.ksp_its += its;
-    }
-    PetscCall(PnNetworkComputeForces(dp->net, dp->pore_force));
+    PetscCall(rank0(dp, arg));
   }
   PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
-  dp->timers.couplings++;
-  PetscCall(PetscLogEventEnd(DP_EVENT_COUPLE, 0, 0, 0, 0));
+  PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   PetscCall(PetscTime(&t1));
   dp->timers.network += t1 - t0;
   PetscFunctionReturn(0);
 }
 
-/* Between solves, with the undrained split: the brine's answer to this
- * step's motion, as forces on every rank. */
-static PetscErrorCode undrained_step(DpCoupler dp, double step_dt)
+/* Disks -> network -> pressures -> forces (rank 0); arg: first or not. */
+static PetscErrorCode couple_rank0(DpCoupler dp, const void *arg)
 {
-  PetscLogDouble t0, t1;
+  const PetscBool first = *(const PetscBool *)arg;
 
   PetscFunctionBeginUser;
-  PetscCall(PetscTime(&t0));
-  PetscCall(PetscLogEventBegin(DP_EVENT_SPLIT, 0, 0, 0, 0));
-  lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
-  if (dp->rank == 0) {
-    const double *p;
-    gathered_disks(dp);
-    PetscCall(PnNetworkStepUndrained(dp->net, dp->disk, step_dt, &p));
-    PetscCall(PnNetworkComputeForcesFrom(dp->net, p, dp->pore_force));
+  PetscCall(PnNetworkSetBox(dp->net, dp->walls.pos));
+  if (first) {
+    PetscCall(PnNetworkSetDisks(dp->net, dp->ngrain, dp->disk));
+    PetscCall(DpCouplerNetworkBonds(dp, PETSC_TRUE));
+    PetscCall(PnNetworkSetUp(dp->net));
+  } else {
+    PetscInt its;
+    /* With the undrained split the brine has been stepped with the grains
+     * up to the previous step: the solve is the interval's last step, and
+     * implicit, so the pressure everywhere answers the network as a whole. */
+    if (dp->undrained_split) PetscCall(PnNetworkCommitUndrained(dp->net));
+    PetscCall(PnNetworkUpdate(dp->net, dp->disk, NULL));
+    PetscCall(DpCouplerNetworkBonds(dp, PETSC_FALSE));
+    if (dp->scene->before_solve) PetscCall(dp->scene->before_solve(dp, dp->scene_ctx));
+    PetscCall(PnNetworkSolveTransient(dp->net, (dp->undrained_split ? 1 : dp->interval) * dp->dt));
+    PetscCall(PnNetworkGetSolveInfo(dp->net, &its, NULL));
+    dp->timers.ksp_its += its;
   }
-  PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
-  PetscCall(PetscLogEventEnd(DP_EVENT_SPLIT, 0, 0, 0, 0));
-  PetscCall(PetscTime(&t1));
-  dp->timers.network += t1 - t0;
+  PetscCall(PnNetworkComputeForces(dp->net, dp->pore_force));
+  PetscFunctionReturn(0);
+}
+
+/* Positions -> network -> pressures -> forces, on rank 0; forces to all. */
+static PetscErrorCode couple(DpCoupler dp, PetscBool first)
+{
+  PetscFunctionBeginUser;
+  PetscCall(network_stage(dp, DP_EVENT_COUPLE, couple_rank0, &first));
+  dp->timers.couplings++;
+  PetscFunctionReturn(0);
+}
+
+/* Between solves, with the undrained split (rank 0): the brine's answer
+ * to this step's motion; arg: the step (s). */
+static PetscErrorCode undrained_rank0(DpCoupler dp, const void *arg)
+{
+  const double *p;
+
+  PetscFunctionBeginUser;
+  PetscCall(PnNetworkStepUndrained(dp->net, dp->disk, *(const double *)arg, &p));
+  PetscCall(PnNetworkComputeForcesFrom(dp->net, p, dp->pore_force));
   PetscFunctionReturn(0);
 }
 
@@ -440,7 +449,7 @@ static PetscErrorCode step(DpCoupler dp, long ntimestep, double **fext)
      * bonds only other ranks hold. */
     if (dp->size > 1) PetscCall(DpCouplerSyncBonds(dp));
     PetscCall(couple(dp, PETSC_FALSE));
-  } else if (dp->flow && advance && dp->undrained_split) PetscCall(undrained_step(dp, at.dt));
+  } else if (dp->flow && advance && dp->undrained_split) PetscCall(network_stage(dp, DP_EVENT_SPLIT, undrained_rank0, &at.dt));
   if (dp->flow)
     for (int i = 0; i < at.nlocal; i++) {
       const int g = at.tag[i] - 1;

@@ -74,10 +74,10 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
   PetscCheck(net->Kf > 0 && PetscIsNormalReal(net->Kf) && dt > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
              "the undrained split needs compressible brine (a finite -porenet_bulk_modulus) and a positive step");
   PetscCall(PnNetworkGetSweptGradient(net, &G));
-  for (PetscInt i = 0; i < net->npore; i++)
-    PetscCheck(net->phase[i] != PN_FILLING, PETSC_COMM_SELF, PETSC_ERR_SUP, "the undrained split is for brine and gas pores; a filling pore's brine leaves through the transient solves");
   if (!net->split_p) PetscCall(PetscMalloc3(net->npore + 1, &net->split_p, net->npore + 1, &net->split_dV, 2 * (net->npore + 1), &net->split_work));
-  if (!net->split_valid) {
+  if (!net->split_valid) { /* the first step after a solve; phases change only at solves */
+    for (PetscInt i = 0; i < net->npore; i++)
+      PetscCheck(net->phase[i] != PN_FILLING, PETSC_COMM_SELF, PETSC_ERR_SUP, "the undrained split is for brine and gas pores; a filling pore's brine leaves through the transient solves");
     PetscCall(PetscArraycpy(net->split_p, net->pressure, net->npore));
     PetscCall(PetscArrayzero(net->split_dV, net->npore));
     net->split_outflow = 0;

@@ -23,28 +23,39 @@ static double column_exact(double xi, double tau)
   return p;
 }
 
-/* Max error against the exact solution at tau = D t / l^2, and optionally
- * the pressures. */
-static double column_error(PetscInt N, PetscInt steps, double tau, double *pout)
+static const double column_r = 1e-4, column_gap = 2e-5;
+
+/* The column of N pores (disks of radius column_r, gaps column_gap),
+ * pressure 1 at its left face, no flow elsewhere; its disks in pack. */
+static PnNetwork column_network(PetscInt N, PnPack *pack)
 {
-  const double r = 1e-4, gap = 2e-5, s = 2 * r + gap, K = 2.2e9;
-  PnPack       pack;
-  PnNetwork    net;
-  double       box[4], D, dt, err = 0, g = 0;
-  const double *p;
-  OK(PnPackSquare(r, gap, 2, N + 1, &pack));
-  box[0] = pack.disk[0].x;
-  box[1] = pack.disk[N].x;
+  PnNetwork net;
+  double    box[4];
+  OK(PnPackSquare(column_r, column_gap, 2, N + 1, pack));
+  box[0] = pack->disk[0].x;
+  box[1] = pack->disk[N].x;
   box[2] = 0;
-  box[3] = pack.disk[pack.n - 1].y + r;
+  box[3] = pack->disk[pack->n - 1].y + column_r;
   OK(PnNetworkCreate(&net));
-  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
+  OK(PnNetworkSetDisks(net, pack->n, pack->disk));
   OK(PnNetworkSetBox(net, box));
   OK(PnNetworkSetFromOptions(net));
   net->outer_regions = PETSC_FALSE; /* the discretisation of the cells alone: the box cuts through the end grains */
   OK(PnNetworkSetBoundary(net, PN_SIDE_XMIN, PN_BC_PRESSURE, 1.0));
   OK(PnNetworkSetUp(net));
   assert_int_equal(net->npore, N);
+  return net;
+}
+
+/* Max error against the exact solution at tau = D t / l^2, and optionally
+ * the pressures. */
+static double column_error(PetscInt N, PetscInt steps, double tau, double *pout)
+{
+  const double s = 2 * column_r + column_gap, K = 2.2e9;
+  PnPack       pack;
+  PnNetwork    net = column_network(N, &pack);
+  double       D, dt, err = 0, g = 0;
+  const double *p;
   for (PetscInt t = 0; t < net->nthroat; t++)
     if (net->throat[t].q >= 0) g = net->throat_cond[t];
   D  = g * s * s * K / net->pore_volume[0];
@@ -52,7 +63,7 @@ static double column_error(PetscInt N, PetscInt steps, double tau, double *pout)
   for (PetscInt k = 0; k < steps; k++) OK(PnNetworkSolveTransient(net, dt));
   OK(PnNetworkGetPressures(net, &p));
   for (PetscInt i = 0; i < N; i++) {
-    const double xi = (net->pore_node[2 * i] - box[0]) / (N * s);
+    const double xi = (net->pore_node[2 * i] - net->box[0]) / (N * s);
     err             = PetscMax(err, fabs(p[i] - column_exact(xi, tau)));
   }
   if (pout) OK(PetscArraycpy(pout, p, N));
@@ -148,23 +159,11 @@ static void swept_gradient_is_exact_to_first_order(void **state)
  * and with more sweeps less. */
 static void undrained_steps(PetscInt sweeps)
 {
-  const double  r = 1e-4, gap = 2e-5;
   const PetscInt N = 16;
-  PnPack        pack;
-  PnNetwork     net;
-  double        box[4], worst = 0, lo = 0, hi = 0, W0, O0, W, O, bound = 0;
-  const double *p;
-  OK(PnPackSquare(r, gap, 2, N + 1, &pack));
-  box[0] = pack.disk[0].x;
-  box[1] = pack.disk[N].x;
-  box[2] = 0;
-  box[3] = pack.disk[pack.n - 1].y + r;
-  OK(PnNetworkCreate(&net));
-  OK(PnNetworkSetDisks(net, pack.n, pack.disk));
-  OK(PnNetworkSetBox(net, box));
-  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, s == PN_SIDE_XMIN ? PN_BC_PRESSURE : PN_BC_NOFLOW, 1));
-  OK(PnNetworkSetUp(net));
-  assert_int_equal(net->npore, N);
+  PnPack         pack;
+  PnNetwork      net = column_network(N, &pack);
+  double         worst = 0, lo = 0, hi = 0, W0, O0, W, O, bound = 0;
+  const double  *p;
   net->split_sweeps = sweeps;
   OK(PnNetworkGetBrineVolume(net, &W0, &O0));
   for (int k = 0; k < 20000; k++) {
