@@ -68,6 +68,8 @@ PetscErrorCode DpCouplerCreate(MPI_Comm comm, DpCoupler *out)
   dp->prep_tol       = 0.02;
   dp->prep_max_steps = 400000;
   dp->settle_steps   = 5000;
+  dp->drained_tol       = 1e-3;
+  dp->drained_max_steps = 2000000;
   dp->bond_par       = (DpBondParams){.kn = 0, .ks = 0, .sigma_t = 1e6, .tau = 1e6};
   dp->bond_lambda    = 1;
   dp->bond_fraction  = 1;
@@ -148,6 +150,9 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(PetscOptionsReal("-dem_prep_tol", "Compaction ends when every wall stress is within this fraction of its target", NULL, dp->prep_tol, &dp->prep_tol, NULL));
   PetscCall(PetscOptionsInt("-dem_prep_max_steps", "Compaction: give up after this many DEM steps", NULL, dp->prep_max_steps, &dp->prep_max_steps, NULL));
   PetscCall(PetscOptionsInt("-dem_settle_steps", "DEM steps after bonding, before the scene", NULL, dp->settle_steps, &dp->settle_steps, NULL));
+  PetscCall(PetscOptionsReal("-dem_drained_tol", "Drained test (poromechanics scenes): a load stage ends when the height's range over a period of the sample's ringing is below this fraction of the stage's displacement", NULL,
+                             dp->drained_tol, &dp->drained_tol, NULL));
+  PetscCall(PetscOptionsInt("-dem_drained_max_steps", "Drained test: give up on a load stage after this many DEM steps", NULL, dp->drained_max_steps, &dp->drained_max_steps, NULL));
   PetscCall(PetscOptionsString("-bond_law", "Bond law", NULL, law, law, sizeof(law), &set));
   if (set) PetscCall(DpBondLawFind(law, &dp->bond_law));
   PetscCall(PetscOptionsReal("-bond_kn", "Bond normal stiffness per area (Pa/m); default 0.1 E / (2 r_mean), a cement ten times softer than the grains", NULL, dp->bond_par.kn, &dp->bond_par.kn, NULL));
@@ -176,6 +181,7 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   dp->rsmall = dp->layer_fraction > 0 ? PetscMin(1, dp->layer_scale) * dp->rmin : dp->rmin;
   dp->rlarge = dp->layer_fraction > 0 ? PetscMax(1, dp->layer_scale) * dp->rmax : dp->rmax;
   PetscCheck(dp->bond_fraction >= 0 && dp->bond_fraction <= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-bond_fraction %g must be in [0, 1]", dp->bond_fraction);
+  PetscCheck(dp->drained_tol > 0 && dp->drained_max_steps > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_drained_tol %g and -dem_drained_max_steps %" PetscInt_FMT " must be positive", dp->drained_tol, dp->drained_max_steps);
   PetscCheck(dp->damping >= 0 && dp->damping < 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_damping %g: need 0 <= alpha < 1", dp->damping);
   PetscCheck(dp->sigma_v > 0 && dp->sigma_h > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_sigma_v %g -dem_sigma_h %g: stresses must be positive", dp->sigma_v,
              dp->sigma_h);

@@ -49,6 +49,8 @@ struct _p_DpCoupler {
   double    dt, skin, damping, thickness, sigma_v, sigma_h, wall_stiffness;
   double    prep_tol;
   PetscInt  prep_max_steps, settle_steps;
+  double    drained_tol; /* drained test: a stage is at rest below this height range / displacement */
+  PetscInt  drained_max_steps;
   double   *radius; /* per grain (id - 1) */
   char      outdir[PETSC_MAX_PATH_LEN], inputs[PETSC_MAX_PATH_LEN];
   DpWalls   walls;

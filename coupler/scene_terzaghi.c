@@ -19,7 +19,6 @@
 
 typedef struct {
   double        q, H0, p0, B_measured, err_U, T_window[2];
-  PetscInt      drained_steps, rest_steps;
   DpPoroelastic pe;
   DpTable       rec; /* t, settlement, mean pore pressure */
   FILE         *series, *profile;
@@ -31,14 +30,10 @@ static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
 
   PetscFunctionBeginUser;
   s->q             = 0.1 * dp->sigma_v;
-  s->drained_steps = 40000;
-  s->rest_steps    = 40000;
   s->T_window[0]   = 0.01;
   s->T_window[1]   = 2;
   PetscOptionsBegin(dp->comm, NULL, "Scene terzaghi", NULL);
   PetscCall(PetscOptionsReal("-terzaghi_q", "Load step on the top wall (Pa); default 0.1 sigma_v", NULL, s->q, &s->q, NULL));
-  PetscCall(PetscOptionsInt("-terzaghi_drained_steps", "DEM steps per stage of the drained test (K_v, alpha)", NULL, s->drained_steps, &s->drained_steps, NULL));
-  PetscCall(PetscOptionsInt("-terzaghi_rest_steps", "DEM steps at sigma_v - q before the step", NULL, s->rest_steps, &s->rest_steps, NULL));
   PetscOptionsEnd();
   PetscCheck(s->q > 0 && s->q < dp->sigma_v, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-terzaghi_q %g must be in (0, sigma_v = %g)", s->q, dp->sigma_v);
   s->rec.ncol = 3;
@@ -56,11 +51,9 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
   char      path[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBeginUser;
-  PetscCall(DpMeasureDrained(dp, s->q, s->drained_steps, &s->pe));
+  /* ends at rest at sigma_v - q, where the step starts */
+  PetscCall(DpMeasureDrained(dp, s->q, &s->pe));
   s->pe.Kv = s->pe.Kv_reload;
-  dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v - s->q;
-  PetscCall(DpCouplerRunSteps(dp, s->rest_steps));
-  DpSetCell(dp, DpOedometer, PN_SIDE_YMAX);
   dp->scene_step0               = dp->step;
   PetscCall(DpCouplerFlowStart(dp, 0));
   PetscCall(DpMeasureNetwork(dp, &s->pe));

@@ -18,7 +18,6 @@
 
 typedef struct {
   double        p_in, area, qref, err_p, T_min;
-  PetscInt      drained_steps;
   DpPoroelastic pe;
   DpTable       rec; /* t, q_in, q_out */
   FILE         *series, *profile;
@@ -30,11 +29,9 @@ static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
 
   PetscFunctionBeginUser;
   s->p_in          = 0.1 * dp->sigma_v;
-  s->drained_steps = 40000;
   s->T_min         = 0.05;
   PetscOptionsBegin(dp->comm, NULL, "Scene uniaxial-flow", NULL);
   PetscCall(PetscOptionsReal("-uniaxial_p_in", "Inlet pressure step (Pa); default 0.1 sigma_v", NULL, s->p_in, &s->p_in, NULL));
-  PetscCall(PetscOptionsInt("-uniaxial_drained_steps", "DEM steps per stage of the drained test (K_v, alpha)", NULL, s->drained_steps, &s->drained_steps, NULL));
   PetscCall(PetscOptionsReal("-uniaxial_T_min", "Errors are taken over T = c t / H^2 >= T_min (the step rings the skeleton before)", NULL, s->T_min, &s->T_min, NULL));
   PetscOptionsEnd();
   PetscCheck(s->p_in > 0 && s->p_in < dp->sigma_v, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-uniaxial_p_in %g must be in (0, sigma_v = %g)", s->p_in, dp->sigma_v);
@@ -46,10 +43,12 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
 {
   UniaxialFlow *s = (UniaxialFlow *)ctx;
   char          path[PETSC_MAX_PATH_LEN];
+  double        H;
 
   PetscFunctionBeginUser;
   /* p_in / 2 is the mean effective-stress drop the pressure step causes. */
-  PetscCall(DpMeasureDrained(dp, 0.5 * s->p_in, s->drained_steps, &s->pe));
+  PetscCall(DpMeasureDrained(dp, 0.5 * s->p_in, &s->pe));
+  PetscCall(DpDrainedStage(dp, dp->sigma_v, &H)); /* the flow starts at sigma_v */
   dp->bc_type[PN_SIDE_XMIN] = dp->bc_type[PN_SIDE_XMAX] = PN_BC_NOFLOW;
   dp->bc_type[PN_SIDE_YMIN] = dp->bc_type[PN_SIDE_YMAX] = PN_BC_PRESSURE;
   dp->bc_pressure[PN_SIDE_YMIN] = s->p_in;

@@ -21,15 +21,53 @@ static double height(DpCoupler dp)
   return dp->walls.pos[PN_SIDE_YMAX] - dp->walls.pos[PN_SIDE_YMIN];
 }
 
-/* One stage of the drained test; -info shows how it settles. */
-static PetscErrorCode drained_stage(DpCoupler dp, PetscInt steps)
+/* One stage of the drained test: the top wall's target set to sigma, run
+ * until the sample has come to rest. A mass-scaled sample rings after a
+ * load change (200 grains: a period of about 4e4 DEM steps, decaying over
+ * 2e5), so a fixed number of steps reads its height at an arbitrary phase:
+ * 4e4 steps misread the reloading modulus by 14 %. The stage ends when the
+ * height's range over the last window is below -dem_drained_tol of the
+ * stage's displacement; the window is twice the longest interval between
+ * successive extrema of the height seen in the stage (a full period of the
+ * ringing), at least DRAINED_MIN_WINDOW samples. */
+#define DRAINED_CHUNK      1000
+#define DRAINED_MIN_WINDOW 10
+PetscErrorCode DpDrainedStage(DpCoupler dp, double sigma, double *H)
 {
-  const PetscInt chunk = PetscMax(1, steps / 10);
+  const double H_start = height(dp);
+  double      *h       = NULL;
+  PetscInt     n = 0, cap = 0, last_extremum = 0, longest = 0, window = DRAINED_MIN_WINDOW;
+  double       range = 0;
+
   PetscFunctionBeginUser;
-  for (PetscInt done = 0; done < steps; done += chunk) {
-    PetscCall(DpCouplerRunSteps(dp, PetscMin(chunk, steps - done)));
-    PetscCall(PetscInfo(NULL, "drained test: step %ld, height %.9g m, top stress %.6g Pa\n", dp->step, height(dp), DpWallsStress(&dp->walls, PN_SIDE_YMAX)));
+  dp->walls.target[PN_SIDE_YMAX] = sigma;
+  for (;;) {
+    PetscCheck(n * DRAINED_CHUNK < dp->drained_max_steps, dp->comm, PETSC_ERR_NOT_CONVERGED,
+               "drained test: the sample did not come to rest at a top stress of %g Pa within %" PetscInt_FMT " DEM steps (-dem_drained_max_steps): height range %.3g of the stage's displacement over the last %" PetscInt_FMT " steps (-dem_drained_tol %g)",
+               sigma, dp->drained_max_steps, range, window * DRAINED_CHUNK, dp->drained_tol);
+    PetscCall(DpCouplerRunSteps(dp, DRAINED_CHUNK));
+    if (n == cap) {
+      cap = PetscMax(64, 2 * cap);
+      PetscCall(PetscRealloc(cap * sizeof(*h), &h));
+    }
+    h[n++] = height(dp);
+    if (n >= 3 && (h[n - 1] - h[n - 2]) * (h[n - 2] - h[n - 3]) < 0) {
+      longest       = PetscMax(longest, n - 2 - last_extremum);
+      last_extremum = n - 2;
+      window        = PetscMax(DRAINED_MIN_WINDOW, 2 * longest);
+    }
+    if (n < window) continue;
+    {
+      double lo = h[n - 1], hi = h[n - 1];
+      for (PetscInt i = n - window; i < n; i++) lo = PetscMin(lo, h[i]), hi = PetscMax(hi, h[i]);
+      range = (hi - lo) / PetscMax(fabs(h[n - 1] - H_start), PETSC_SMALL * H_start);
+    }
+    if (range < dp->drained_tol) break;
   }
+  PetscCall(PetscPrintf(dp->comm, "drained test: top stress %g Pa, at rest after %" PetscInt_FMT " DEM steps (height %.9g m, range %.2g of the stage's displacement over the last %" PetscInt_FMT ")\n", sigma,
+                        n * DRAINED_CHUNK, h[n - 1], range, window * DRAINED_CHUNK));
+  *H = h[n - 1];
+  PetscCall(PetscFree(h));
   PetscFunctionReturn(0);
 }
 
@@ -70,30 +108,23 @@ static PetscErrorCode pore_volume(DpCoupler dp, PnNetwork *probe, double *V)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode DpMeasureDrained(DpCoupler dp, double ds, PetscInt steps, DpPoroelastic *pe)
+PetscErrorCode DpMeasureDrained(DpCoupler dp, double ds, DpPoroelastic *pe)
 {
-  double    H0, H1, H2, V0, V1;
+  double    H0, H1, H2, V1, V2;
   PnNetwork probe = NULL;
 
   PetscFunctionBeginUser;
   DpSetCell(dp, DpOedometer, PN_SIDE_YMAX);
-  dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v;
-  PetscCall(drained_stage(dp, steps));
-  H0 = height(dp);
-  PetscCall(pore_volume(dp, &probe, &V0));
-  dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v - ds;
-  PetscCall(drained_stage(dp, steps));
-  H1 = height(dp);
+  PetscCall(DpDrainedStage(dp, dp->sigma_v - ds, &H0));
+  PetscCall(DpDrainedStage(dp, dp->sigma_v, &H1));
   PetscCall(pore_volume(dp, &probe, &V1));
+  PetscCall(DpDrainedStage(dp, dp->sigma_v - ds, &H2));
+  PetscCall(pore_volume(dp, &probe, &V2));
   PetscCall(PnNetworkDestroy(&probe));
-  dp->walls.target[PN_SIDE_YMAX] = dp->sigma_v;
-  PetscCall(drained_stage(dp, steps));
-  H2 = height(dp);
-  PetscCheck(H1 > H0 && H1 > H2, dp->comm, PETSC_ERR_NOT_CONVERGED, "drained test: the sample did not swell on unloading (H %.9g -> %.9g -> %.9g m); give it more steps", H0,
-             H1, H2);
-  pe->Kv        = ds * H0 / (H1 - H0);
-  pe->Kv_reload = ds * H1 / (H1 - H2);
-  pe->alpha     = (V1 - V0) / ((H1 - H0) * DpWallsLength(&dp->walls, PN_SIDE_YMAX) * dp->thickness);
+  PetscCheck(H0 > H1 && H2 > H1, dp->comm, PETSC_ERR_NOT_CONVERGED, "drained test: the sample did not swell on unloading (H %.9g -> %.9g -> %.9g m)", H0, H1, H2);
+  pe->Kv_reload = ds * H0 / (H0 - H1);
+  pe->Kv        = ds * H1 / (H2 - H1);
+  pe->alpha     = (V2 - V1) / ((H2 - H1) * DpWallsLength(&dp->walls, PN_SIDE_YMAX) * dp->thickness);
   PetscCallMPI(MPI_Bcast(&pe->alpha, 1, MPI_DOUBLE, 0, dp->comm));
   PetscFunctionReturn(0);
 }

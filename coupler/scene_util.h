@@ -31,10 +31,14 @@ void DpSetCell(DpCoupler dp, const DpWallControl control[PN_NSIDES], PnSide drai
 /* The oedometer: base and sides fixed, top stress-controlled. */
 extern const DpWallControl DpOedometer[PN_NSIDES];
 
-/* Oedometric cell: side walls and base fixed, the top wall stress
- * controlled at sigma_v. Then unload the top by dsigma and reload, steps
- * DEM steps per stage: K_v and alpha. Collective. */
-PetscErrorCode DpMeasureDrained(DpCoupler dp, double dsigma, PetscInt steps, DpPoroelastic *pe);
+/* Top wall stress-controlled at sigma: run until the sample is at rest
+ * (-dem_drained_tol, -dem_drained_max_steps); its height then. Collective. */
+PetscErrorCode DpDrainedStage(DpCoupler dp, double sigma, double *H);
+/* Oedometric cell (side walls and base fixed, top stress-controlled):
+ * unload the top from sigma_v by dsigma, reload, unload again, each stage
+ * to rest: K_v and alpha from the second unloading, K_v_reload from the
+ * reloading. Ends at rest at sigma_v - dsigma. Collective. */
+PetscErrorCode DpMeasureDrained(DpCoupler dp, double dsigma, DpPoroelastic *pe);
 /* After DpCouplerFlowStart: n, k and the fluid from the network, then S
  * and c; known on every rank. */
 PetscErrorCode DpMeasureNetwork(DpCoupler dp, DpPoroelastic *pe);

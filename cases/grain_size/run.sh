@@ -14,7 +14,7 @@ for s in ${SCALES:-0.5 1 2 4}; do
   rmin=$(awk -v s="$s" 'BEGIN { print 0.4e-3 * s }')
   rmax=$(awk -v s="$s" 'BEGIN { print 0.6e-3 * s }')
   "$dempore" -dempore_scene uniaxial-flow -dem_grains 200 -dem_youngs 1e8 -dem_rmin "$rmin" -dem_rmax "$rmax" \
-    -coupler_steps 2000 -coupler_report 2000 -uniaxial_drained_steps 20000 -dempore_out "$o" "$@" >"$o/run.log" 2>&1
+    -coupler_steps 2000 -coupler_report 2000 -dem_drained_tol 0.05 -dempore_out "$o" "$@" >"$o/run.log" 2>&1
   last=$(grep '^k=' "$o/run.log")
   get() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<" $last"; }
   awk -v s="$s" -v k="$(get k)" -v n="$(get n)" -v rmin="$rmin" -v rmax="$rmax" 'BEGIN {

@@ -19,7 +19,7 @@ set_tests_properties(dempore_ranks_agree PROPERTIES TIMEOUT 300)
 # flow is uniform). Fast diffusion (mu 0.02) keeps it under a minute; the
 # transient itself is checked at the case's scale (cases/uniaxial_flow).
 add_test(NAME dempore_uniaxial_steady COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore> "k_back/k_end~0.001" --
-         -dem_grains 200 -dem_youngs 1e8 -porenet_viscosity 0.02 -coupler_steps 300000 -coupler_report 10000 -uniaxial_drained_steps 20000)
+         -dem_grains 200 -dem_youngs 1e8 -porenet_viscosity 0.02 -coupler_steps 300000 -coupler_report 10000 -dem_drained_tol 0.05)
 set_tests_properties(dempore_uniaxial_steady PROPERTIES TIMEOUT 300)
 
 # Terzaghi at the case's scale with the issue's targets: max |U - U_theory|
@@ -64,7 +64,7 @@ add_test(NAME dempore_restart_gas_np1 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/r
 add_test(NAME dempore_restart_gas_np2 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARGET_FILE:dempore> 2 20000
          -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts -coupler_steps 60000 -coupler_interval 7)
 add_test(NAME dempore_restart_uniaxial COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARGET_FILE:dempore> 1 30000
-         -dem_grains 200 -dem_youngs 1e8 -porenet_viscosity 0.02 -coupler_steps 100000 -coupler_report 10000 -uniaxial_drained_steps 20000)
+         -dem_grains 200 -dem_youngs 1e8 -porenet_viscosity 0.02 -coupler_steps 100000 -coupler_report 10000 -dem_drained_tol 0.05)
 set_tests_properties(dempore_restart_gas_np1 dempore_restart_gas_np2 dempore_restart_uniaxial PROPERTIES TIMEOUT 300)
 
 # One and two ranks invade the same pores.

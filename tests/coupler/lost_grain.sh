@@ -10,7 +10,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$dempore" -dempore_out "$tmp" -dem_grains 200 -dem_youngs 1e8 -porenet_viscosity 0.5 -coupler_interval 1000 -coupler_steps 100000 \
-  -coupler_report 5000 -uniaxial_drained_steps 20000 >"$tmp/log" 2>&1
+  -coupler_report 5000 -dem_drained_tol 0.05 >"$tmp/log" 2>&1
 rc=$?
 msg=$(grep -m1 'went through the' "$tmp/log" | sed 's/^\[0\]PETSC ERROR: //')
 echo "exit $rc: $msg"

@@ -13,7 +13,7 @@ dempore=$1
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-opts="-dem_grains 200 -dem_youngs 1e8 -coupler_steps 20000 -coupler_report 10000 -porenet_viscosity 0.5 -uniaxial_drained_steps 10000"
+opts="-dem_grains 200 -dem_youngs 1e8 -coupler_steps 20000 -coupler_report 10000 -porenet_viscosity 0.5 -dem_drained_tol 0.05"
 mpirun -np 1 "$dempore" $opts -dempore_out "$tmp/np1" >"$tmp/np1.log" 2>&1
 mpirun -np 2 "$dempore" $opts -dempore_out "$tmp/np2" >"$tmp/np2.log" 2>&1
 /usr/bin/python3 - "$tmp" <<'PY'

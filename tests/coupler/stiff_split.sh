@@ -13,7 +13,7 @@ dempore=$1
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-opts=(-dem_grains 200 -dem_youngs 1e8 -porenet_viscosity 0.5 -coupler_steps 300000 -coupler_report 10000 -uniaxial_drained_steps 20000)
+opts=(-dem_grains 200 -dem_youngs 1e8 -porenet_viscosity 0.5 -coupler_steps 300000 -coupler_report 10000 -dem_drained_tol 0.05)
 "$dempore" "${opts[@]}" -dempore_out "$tmp/ref" -coupler_interval 10 >"$tmp/ref.log" 2>&1 || { echo "FAIL: the reference run failed"; exit 1; }
 "$dempore" "${opts[@]}" -dempore_out "$tmp/split" -coupler_interval 1000 -coupler_undrained_split >"$tmp/split.log" 2>&1
 rc=$?
