@@ -114,6 +114,26 @@ PetscErrorCode DpCouplerDestroy(DpCoupler *pdp)
   PetscFunctionReturn(0);
 }
 
+/* Rows and columns of the triangular lattice: the factor pair of the
+ * grain count whose aspect (rows sqrt(3) r over 2 r columns) is nearest
+ * the one asked for. */
+static PetscErrorCode lattice_shape(DpCoupler dp)
+{
+  double best = PETSC_MAX_REAL;
+
+  PetscFunctionBeginUser;
+  PetscCheck(dp->rmin == dp->rmax && dp->layer_fraction == 0, dp->comm, PETSC_ERR_ARG_INCOMP, "-dem_lattice takes grains of one radius (-dem_rmin %g = -dem_rmax %g) and one layer", dp->rmin, dp->rmax);
+  for (PetscInt cols = 1; cols <= dp->ngrain; cols++) {
+    double miss;
+    if (dp->ngrain % cols) continue;
+    miss = fabs(log((dp->ngrain / cols) * sqrt(3.0) / (2.0 * cols) / dp->aspect));
+    if (miss < best) best = miss, dp->lattice_cols = cols, dp->lattice_rows = dp->ngrain / cols;
+  }
+  PetscCheck(best < log(1.5), dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_lattice: %" PetscInt_FMT " grains make no lattice within a factor 1.5 of -dem_aspect %g (the nearest is %" PetscInt_FMT " x %" PetscInt_FMT "); choose a grain count with a factor near sqrt(n sqrt(3) / (2 aspect))",
+             dp->ngrain, dp->aspect, dp->lattice_rows, dp->lattice_cols);
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
 {
   char      law[64] = "linear-brittle";
@@ -133,6 +153,8 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(PetscOptionsReal("-dem_layer_fraction", "Layered sample: this fraction of the height, at the top, holds grains of radii scaled by -dem_layer_scale (0: one layer)", NULL,
                              dp->layer_fraction, &dp->layer_fraction, NULL));
   PetscCall(PetscOptionsReal("-dem_layer_scale", "Layered sample: radius scale of the top layer's grains (below 1: fine over coarse)", NULL, dp->layer_scale, &dp->layer_scale, NULL));
+  PetscCall(PetscOptionsBool("-dem_lattice", "Grains of one radius (rmin = rmax) on a triangular lattice, rows x columns = -dem_grains nearest -dem_aspect: a homogeneous sample",
+                             NULL, dp->lattice, &dp->lattice, NULL));
   PetscCall(PetscOptionsReal("-dem_density", "Grain density (kg/m^3)", NULL, dp->density, &dp->density, NULL));
   PetscCall(PetscOptionsReal("-dem_mass_scaling", "Grains (and walls) are this many times heavier than cylinders of the thickness h: quasi-static mass scaling; 1 is the physical mass",
                              NULL, dp->mass_scaling, &dp->mass_scaling, NULL));
@@ -178,6 +200,7 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCheck(dp->rmin > 0 && dp->rmax >= dp->rmin, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_rmin %g -dem_rmax %g: need 0 < rmin <= rmax", dp->rmin, dp->rmax);
   PetscCheck(dp->layer_fraction >= 0 && dp->layer_fraction < 1 && dp->layer_scale > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE,
              "-dem_layer_fraction %g must be in [0, 1) and -dem_layer_scale %g positive", dp->layer_fraction, dp->layer_scale);
+  if (dp->lattice) PetscCall(lattice_shape(dp));
   dp->rsmall = dp->layer_fraction > 0 ? PetscMin(1, dp->layer_scale) * dp->rmin : dp->rmin;
   dp->rlarge = dp->layer_fraction > 0 ? PetscMax(1, dp->layer_scale) * dp->rmax : dp->rmax;
   PetscCheck(dp->bond_fraction >= 0 && dp->bond_fraction <= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-bond_fraction %g must be in [0, 1]", dp->bond_fraction);
@@ -523,7 +546,7 @@ PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n)
   PetscFunctionReturn(0);
 }
 
-/* The random pack: one layer, or two stacked (the top fraction f of the
+/* The pack: a triangular lattice of touching grains, or random: one layer, or two stacked (the top fraction f of the
  * height with radii scaled by s), each generated at the same packing
  * fraction and width, their grain numbers in proportion to area over mean
  * grain area. */
@@ -535,6 +558,12 @@ static PetscErrorCode generate_pack(DpCoupler dp, PnPack *pack)
   double       shift;
 
   PetscFunctionBeginUser;
+  if (dp->lattice) {
+    PetscCall(PnPackTriangular(dp->rmin, 0, dp->lattice_rows, dp->lattice_cols, pack));
+    pack->has_box = PETSC_FALSE;
+    PetscCall(PnPackGetBox(pack, pack->box));
+    PetscFunctionReturn(0);
+  }
   if (f == 0) {
     PetscCall(PnPackRandomRect(dp->ngrain, dp->rmin, dp->rmax, dp->phi0, dp->aspect, (unsigned long)dp->seed, 0.02, pack));
     PetscFunctionReturn(0);

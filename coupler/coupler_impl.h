@@ -45,6 +45,8 @@ struct _p_DpCoupler {
   PetscInt  ngrain, seed;
   double    rmin, rmax, phi0, aspect, density, mass_scaling, youngs, poisson, restitution, friction;
   double    layer_fraction, layer_scale; /* the top fraction of the height holds grains scaled by layer_scale */
+  PetscBool lattice;                      /* grains on a triangular lattice of lattice_rows x lattice_cols */
+  PetscInt  lattice_rows, lattice_cols;
   double    rsmall, rlarge;              /* smallest and largest radius of the sample */
   double    dt, skin, damping, thickness, sigma_v, sigma_h, wall_stiffness;
   double    prep_tol;

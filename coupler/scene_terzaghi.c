@@ -18,7 +18,7 @@
 #define NBINS 10
 
 typedef struct {
-  double        q, H0, p0, B_measured, err_U, T_window[2];
+  double        q, H0, p0, B_measured, err_U, U_end, Kv_unload, T_window[2];
   DpPoroelastic pe;
   DpTable       rec; /* t, settlement, mean pore pressure */
   FILE         *series, *profile;
@@ -53,7 +53,8 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
   PetscFunctionBeginUser;
   /* ends at rest at sigma_v - q, where the step starts */
   PetscCall(DpMeasureDrained(dp, s->q, &s->pe));
-  s->pe.Kv = s->pe.Kv_reload;
+  s->Kv_unload = s->pe.Kv;
+  s->pe.Kv     = s->pe.Kv_reload;
   dp->scene_step0               = dp->step;
   PetscCall(DpCouplerFlowStart(dp, 0));
   PetscCall(DpMeasureNetwork(dp, &s->pe));
@@ -90,6 +91,7 @@ static PetscErrorCode report(DpCoupler dp, void *ctx)
   for (int b = 0; b < NBINS; b++) row[2] += pm[b] / NBINS;
   PetscCall(DpTableAppend(&s->rec, row));
   U  = row[1] / final;
+  s->U_end = U;
   Ut = DpTerzaghiDegree(T);
   fprintf(s->series, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t, T, U, Ut, row[2], s->p0 * (1 - Ut));
   fflush(s->series);
@@ -132,8 +134,8 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
     s->series = s->profile = NULL;
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "terzaghi: max |U - U_theory| over %g <= T_v <= %g: %.4f; c_v predicted %.5g, fitted %.5g m^2/s (ratio %.4f); Skempton B %.4f measured at the first report, %.4f predicted\n",
                           s->T_window[0], s->T_window[1], s->err_U, s->pe.c, c_fit, c_fit / s->pe.c, s->B_measured, s->p0 / s->q));
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "err_U=%.6g cv=%.6g cv_fit=%.6g cv_ratio=%.6g alpha=%.6g Kv=%.6g k=%.6g B=%.6g B_theory=%.6g\n", s->err_U, s->pe.c, c_fit, c_fit / s->pe.c,
-                          s->pe.alpha, s->pe.Kv, s->pe.k, s->B_measured, s->p0 / s->q));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "err_U=%.6g U_end=%.6g cv=%.6g cv_fit=%.6g cv_ratio=%.6g alpha=%.6g Kv=%.6g Kv_unload=%.6g k=%.6g B=%.6g B_theory=%.6g\n", s->err_U, s->U_end, s->pe.c, c_fit,
+                          c_fit / s->pe.c, s->pe.alpha, s->pe.Kv, s->Kv_unload, s->pe.k, s->B_measured, s->p0 / s->q));
   }
   PetscCall(DpTableFree(&s->rec));
   PetscFunctionReturn(0);

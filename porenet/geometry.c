@@ -203,12 +203,16 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     double          L;
     if (th->q >= 0) L = PetscSqrtReal(PetscSqr(np[0] - net->pore_node[2 * th->q]) + PetscSqr(np[1] - net->pore_node[2 * th->q + 1]));
     else {
-      switch ((PnSide)(-1 - th->q)) {
-      case PN_SIDE_XMIN: L = np[0] - net->box[0]; break;
-      case PN_SIDE_XMAX: L = net->box[1] - np[0]; break;
-      case PN_SIDE_YMIN: L = np[1] - net->box[2]; break;
-      default: L = net->box[3] - np[1]; break;
-      }
+      /* A hull throat is half of the slot an interior throat would be to
+       * the pore's mirror image across the edge: from the node to the
+       * edge's line, beyond which lies the open space along the box side.
+       * (A slot out to the side made a drained side resist like nearly a
+       * whole extra row of throats: Terzaghi's pressures on a lattice then
+       * lagged by 2 %.) No shorter than the gap: an opening wider than it
+       * is deep resists by its entrance, a slot about as long as wide. */
+      const PnDisk *a = &net->grain[th->a], *b = &net->grain[th->b];
+      const double  edge = PetscSqrtReal(PetscSqr(b->x - a->x) + PetscSqr(b->y - a->y));
+      L = PetscMax(PetscAbsReal((b->x - a->x) * (np[1] - a->y) - (b->y - a->y) * (np[0] - a->x)) / edge, net->throat_gap[t]);
     }
     net->throat_length[t] = PetscMax(L, min_length);
   }

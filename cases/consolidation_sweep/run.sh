@@ -12,7 +12,9 @@ for pair in ${PAIRS:-1e8:2.2e9 1e8:2.2e7 1e8:2.2e6 3e8:2.2e9}; do
   E=${pair%:*} Kf=${pair#*:}
   o="$out/E${E}_Kf${Kf}"
   mkdir -p "$o"
-  "$dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -dem_youngs "$E" -porenet_bulk_modulus "$Kf" -dempore_out "$o" "$@" >"$o/run.log" 2>&1 ||
+  # the case's rigid platens, 2.5e-3 E (N/m, E in Pa), scale with the grains
+  "$dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -dem_youngs "$E" -dem_wall_stiffness "$(awk -v E="$E" 'BEGIN { print 2.5e-3 * E }')" \
+    -porenet_bulk_modulus "$Kf" -dempore_out "$o" "$@" >"$o/run.log" 2>&1 ||
     { echo "E $E K_f $Kf: failed, see $o/run.log"; continue; }
   last=$(grep '^k=' "$o/run.log")
   get() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<" $last"; }

@@ -16,17 +16,19 @@ static void permeability_of(const PnPack *pack, double *kx, double *ky)
 }
 
 /* Square lattice, spacing s, gap a (> a_res): every interior throat is a
- * slot of width a and length s; hull throats run from the node to the box
- * side, s/2 + r. A row of pores across x is a series of throats adding up
- * to the box width Lx, and the R - 1 rows are in parallel:
- *   Q = (R - 1) h a^3 dp / (12 mu Lx)  =>  kx = (R - 1) a^3 / (12 Ly). */
+ * slot of width a and length s; hull throats run from the node to their
+ * edge, s/2. A row of pores across x is a series of throats adding up to
+ * the spacing of its outer columns, (C - 1) s, and the R - 1 rows are in
+ * parallel:
+ *   Q = (R - 1) h a^3 dp / (12 mu (C - 1) s)
+ *   =>  kx = Q mu Lx / (h Ly dp) = (R - 1) a^3 Lx / (12 Ly (C - 1) s). */
 static void square_lattice_closed_form(void **state)
 {
   const double r = 1e-4, a = 2e-5, s = 2 * r + a;
   const PetscInt R = 7, C = 11;
   const double Lx = (C - 1) * s + 2 * r, Ly = (R - 1) * s + 2 * r;
   PnPack pack;
-  double kx, ky, kx_hand = (R - 1) * a * a * a / (12 * Ly), ky_hand = (C - 1) * a * a * a / (12 * Lx);
+  double kx, ky, kx_hand = (R - 1) * a * a * a * Lx / (12 * Ly * (C - 1) * s), ky_hand = (C - 1) * a * a * a * Ly / (12 * Lx * (R - 1) * s);
   (void)state;
   OK(PnPackSquare(r, a, R, C, &pack));
   permeability_of(&pack, &kx, &ky);
