@@ -71,60 +71,84 @@ PetscErrorCode DpDrainedStage(DpCoupler dp, double sigma, double *H)
   PetscFunctionReturn(0);
 }
 
-/* Total swept pore volume of the present grains (rank 0; the volume whose
- * change is the fluid taken in, porenet.h), from a network of its own:
- * built at the first call, updated at the next. */
-static PetscErrorCode pore_volume(DpCoupler dp, PnNetwork *probe, double *V)
+/* The present disks (every rank). */
+static PetscErrorCode gather_disks(DpCoupler dp, PnDisk *disk)
 {
   double *xy;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(2 * dp->ngrain, &xy));
+  PetscCall(DpCouplerGatherGrains(dp, xy));
+  for (PetscInt i = 0; i < dp->ngrain; i++) disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
+  PetscCall(PetscFree(xy));
+  PetscFunctionReturn(0);
+}
+
+/* The change of the total swept pore volume (the volume whose change is
+ * the fluid taken in, porenet.h) from the state the network `probe` was
+ * built on to the present grains (rank 0), to first order: the strain of
+ * a drained stage is about 1e-4, and an update between the two states
+ * could peel or restore a hull cell, a jump larger than the change
+ * measured (it made alpha 0.08 on stiffer grains). The probe is built with
+ * the coupled network's options (with -porenet_outer_regions the volumes
+ * include the fluid out to the walls here too). */
+static PetscErrorCode probe_network(DpCoupler dp, PnNetwork *probe)
+{
   PnDisk *disk;
 
   PetscFunctionBeginUser;
-  PetscCall(PetscMalloc2(2 * dp->ngrain, &xy, dp->ngrain, &disk));
-  PetscCall(DpCouplerGatherGrains(dp, xy));
-  *V = 0;
+  PetscCall(PetscMalloc1(dp->ngrain, &disk));
+  PetscCall(gather_disks(dp, disk));
   if (dp->rank == 0) {
-    const double *vol;
-    PetscInt      npore;
-    for (PetscInt i = 0; i < dp->ngrain; i++) disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
-    if (!*probe) {
-      /* the coupled network's options: with -porenet_outer_regions the
-       * volumes include the fluid out to the walls here too */
-      PetscCall(PnNetworkCreate(probe));
-      PetscCall(PnNetworkSetFromOptions(*probe));
-      PetscCall(PnNetworkSetThickness(*probe, dp->thickness));
-      PetscCall(PnNetworkSetBox(*probe, dp->walls.pos));
-      PetscCall(PnNetworkSetDisks(*probe, dp->ngrain, disk));
-      PetscCall(PnNetworkSetUp(*probe));
-    } else {
-      PetscCall(PnNetworkSetBox(*probe, dp->walls.pos));
-      PetscCall(PnNetworkUpdate(*probe, disk, NULL));
-    }
-    PetscCall(PnNetworkGetSizes(*probe, &npore, NULL));
-    PetscCall(PnNetworkGetSweptVolumes(*probe, &vol));
-    for (PetscInt i = 0; i < npore; i++) *V += vol[i];
+    PetscCall(PnNetworkCreate(probe));
+    PetscCall(PnNetworkSetFromOptions(*probe));
+    PetscCall(PnNetworkSetThickness(*probe, dp->thickness));
+    PetscCall(PnNetworkSetBox(*probe, dp->walls.pos));
+    PetscCall(PnNetworkSetDisks(*probe, dp->ngrain, disk));
+    PetscCall(PnNetworkSetUp(*probe));
   }
-  PetscCall(PetscFree2(xy, disk));
+  PetscCall(PetscFree(disk));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode swept_change(DpCoupler dp, PnNetwork probe, double *dV)
+{
+  PnDisk *disk;
+  double *dv;
+  PetscInt npore;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(dp->ngrain, &disk));
+  PetscCall(gather_disks(dp, disk));
+  *dV = 0;
+  if (dp->rank == 0) {
+    PetscCall(PnNetworkGetSizes(probe, &npore, NULL));
+    PetscCall(PetscMalloc1(npore, &dv));
+    PetscCall(PnNetworkGetLinearSweptChange(probe, disk, dv));
+    for (PetscInt i = 0; i < npore; i++) *dV += dv[i];
+    PetscCall(PetscFree(dv));
+  }
+  PetscCall(PetscFree(disk));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode DpMeasureDrained(DpCoupler dp, double ds, DpPoroelastic *pe)
 {
-  double    H0, H1, H2, V1, V2;
+  double    H0, H1, H2, dV = 0;
   PnNetwork probe = NULL;
 
   PetscFunctionBeginUser;
   DpSetCell(dp, DpOedometer, PN_SIDE_YMAX);
   PetscCall(DpDrainedStage(dp, dp->sigma_v - ds, &H0));
   PetscCall(DpDrainedStage(dp, dp->sigma_v, &H1));
-  PetscCall(pore_volume(dp, &probe, &V1));
+  PetscCall(probe_network(dp, &probe));
   PetscCall(DpDrainedStage(dp, dp->sigma_v - ds, &H2));
-  PetscCall(pore_volume(dp, &probe, &V2));
+  PetscCall(swept_change(dp, probe, &dV));
   PetscCall(PnNetworkDestroy(&probe));
   PetscCheck(H0 > H1 && H2 > H1, dp->comm, PETSC_ERR_NOT_CONVERGED, "drained test: the sample did not swell on unloading (H %.9g -> %.9g -> %.9g m)", H0, H1, H2);
   pe->Kv_reload = ds * H0 / (H0 - H1);
   pe->Kv        = ds * H1 / (H2 - H1);
-  pe->alpha     = (V2 - V1) / ((H2 - H1) * DpWallsLength(&dp->walls, PN_SIDE_YMAX) * dp->thickness);
+  pe->alpha     = dV / ((H2 - H1) * DpWallsLength(&dp->walls, PN_SIDE_YMAX) * dp->thickness);
   PetscCallMPI(MPI_Bcast(&pe->alpha, 1, MPI_DOUBLE, 0, dp->comm));
   PetscFunctionReturn(0);
 }

@@ -114,7 +114,7 @@ PetscErrorCode PnNetworkSetUpFromCheckpoint(PnNetwork net, hid_t g)
     net->have_volume_prev = have != 0 ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PnH5ReadScalarAttribute(g, "split_valid", &have));
     if (have != 0) {
-      PetscCall(PetscMalloc3(n + 1, &net->split_p, n + 1, &net->split_dV, 2 * (n + 1), &net->split_work));
+      PetscCall(PnNetworkAllocSplit(net));
       PetscCall(PnH5ReadDataset(g, "split_p", H5T_NATIVE_DOUBLE, n, net->split_p));
       PetscCall(PnH5ReadDataset(g, "split_dV", H5T_NATIVE_DOUBLE, n, net->split_dV));
       PetscCall(PnH5ReadScalarAttribute(g, "split_outflow", &net->split_outflow));

@@ -117,6 +117,11 @@ PetscErrorCode PnNetworkCommitUndrained(PnNetwork net);
 /* d(swept area of each cell) / d(centre of each of its grains), 2 per
  * corner in the cells' corner order (m). */
 PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept);
+/* Each pore's swept-volume change (m^3, caller's array of npores) for the
+ * disks moved to `disks` from where the last update put them, to first
+ * order in the displacements: a volume change across states whose
+ * topology may differ (an update would re-peel the hull). O(corners). */
+PetscErrorCode PnNetworkGetLinearSweptChange(PnNetwork net, const PnDisk *disks, double *dV);
 PetscErrorCode PnNetworkGetSolveInfo(PnNetwork net, PetscInt *iterations, double *residual_norm);
 /* Permeability (m^2) across x or y of the box: unit pressure drop between
  * the two opposite sides, no flow through the other two. */

@@ -115,6 +115,8 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
 PetscErrorCode PnNetworkSetUpInputs(PnNetwork net);
 PetscErrorCode PnNetworkFinishTopology(PnNetwork net, PetscBool keep_pc);
 PetscErrorCode PnNetworkAllocState(PnNetwork net);
+/* The undrained split's arrays for the present pores, once per geometry. */
+PetscErrorCode PnNetworkAllocSplit(PnNetwork net);
 /* geometry.c */
 PetscErrorCode PnNetworkComputeGeometry(PnNetwork net);
 PetscErrorCode PnNetworkRefreshConductances(PnNetwork net);

@@ -54,6 +54,30 @@ PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode PnNetworkGetLinearSweptChange(PnNetwork net, const PnDisk *disks, double *dV)
+{
+  const double *G;
+
+  PetscFunctionBeginUser;
+  PetscCall(PnNetworkGetSweptGradient(net, &G));
+  for (PetscInt i = 0; i < net->npore; i++) {
+    double d = 0;
+    for (PetscInt k = net->cell_ptr[i]; k < net->cell_ptr[i + 1]; k++) {
+      const PnDisk *now = &disks[net->cell_grain[k]], *then = &net->grain[net->cell_grain[k]];
+      d += G[2 * k] * (now->x - then->x) + G[2 * k + 1] * (now->y - then->y);
+    }
+    dV[i] = d * net->h;
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkAllocSplit(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  if (!net->split_p) PetscCall(PetscMalloc3(net->npore + 1, &net->split_p, net->npore + 1, &net->split_dV, 3 * (net->npore + 1), &net->split_work));
+  PetscFunctionReturn(0);
+}
+
 /* One DEM step of dt between solves, the disks now at `disks`: each brine
  * pore takes up the change of its swept volume since the last step and
  * relaxes toward its neighbours by point-implicit Gauss-Seidel sweeps of
@@ -67,14 +91,12 @@ PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept)
  * would: the split stays stable on packs with nearly closed pores. */
 PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double dt, const double **p)
 {
-  const double *G;
-  double       *self, *self_den;
+  double *self, *self_den, *dV;
 
   PetscFunctionBeginUser;
   PetscCheck(net->Kf > 0 && PetscIsNormalReal(net->Kf) && dt > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
              "the undrained split needs compressible brine (a finite -porenet_bulk_modulus) and a positive step");
-  PetscCall(PnNetworkGetSweptGradient(net, &G));
-  if (!net->split_p) PetscCall(PetscMalloc3(net->npore + 1, &net->split_p, net->npore + 1, &net->split_dV, 2 * (net->npore + 1), &net->split_work));
+  PetscCall(PnNetworkAllocSplit(net));
   if (!net->split_valid) { /* the first step after a solve; phases change only at solves */
     for (PetscInt i = 0; i < net->npore; i++)
       PetscCheck(net->phase[i] != PN_FILLING, PETSC_COMM_SELF, PETSC_ERR_SUP, "the undrained split is for brine and gas pores; a filling pore's brine leaves through the transient solves");
@@ -85,19 +107,13 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
   }
   self     = net->split_work;
   self_den = self + net->npore;
+  dV       = self_den + net->npore;
+  PetscCall(PnNetworkGetLinearSweptChange(net, disks, dV));
   for (PetscInt i = 0; i < net->npore; i++) {
-    double dV = 0;
-    for (PetscInt k = net->cell_ptr[i]; k < net->cell_ptr[i + 1]; k++) {
-      const PnDisk *now = &disks[net->cell_grain[k]], *then = &net->grain[net->cell_grain[k]];
-      dV += G[2 * k] * (now->x - then->x) + G[2 * k + 1] * (now->y - then->y);
-    }
-    dV *= net->h;
-    {
-      const double S = net->pore_volume[i] / (net->Kf * dt);
-      self[i]     = S * net->split_p[i] - (dV - net->split_dV[i]) / dt;
-      self_den[i] = S;
-    }
-    net->split_dV[i] = dV;
+    const double S = net->pore_volume[i] / (net->Kf * dt);
+    self[i]          = S * net->split_p[i] - (dV[i] - net->split_dV[i]) / dt;
+    self_den[i]      = S;
+    net->split_dV[i] = dV[i];
   }
   /* Point-implicit symmetric Gauss-Seidel sweeps of the step's
    * backward-Euler system (its own terms self, self_den; every neighbour

@@ -3,6 +3,10 @@
 # grain stiffness: the uniaxial flow test (cases/uniaxial_flow) for each
 # (E, K_f) pair; c predicted from S = n / K_f + alpha / K_v against c fitted
 # to the DEM-coupled outflow. Writes a table and consolidation.png.
+# Stiffer grains make c larger and the DEM step shorter, while the sample
+# rings longer against the diffusion: the viscosity scales with E (0.5 Pa s
+# at 1e8 Pa), which keeps c about as at 1e8, and the steps with the DEM
+# step (2e6 at 1e8 Pa, times sqrt(E / 1e8)).
 #   cases/consolidation_sweep/run.sh [dempore options]
 source "$(dirname "$0")/../dempore_case.sh"
 table="$out/table.csv"
@@ -13,8 +17,9 @@ for pair in ${PAIRS:-1e8:2.2e9 1e8:2.2e7 1e8:2.2e6 3e8:2.2e9}; do
   o="$out/E${E}_Kf${Kf}"
   mkdir -p "$o"
   # the case's rigid platens, 2.5e-3 E (N/m, E in Pa), scale with the grains
-  "$dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -dem_youngs "$E" -dem_wall_stiffness "$(awk -v E="$E" 'BEGIN { print 2.5e-3 * E }')" \
-    -porenet_bulk_modulus "$Kf" -dempore_out "$o" "$@" >"$o/run.log" 2>&1 ||
+  scaled=$(awk -v E="$E" 'BEGIN { printf "-dem_wall_stiffness %g -porenet_viscosity %g -coupler_steps %d", 2.5e-3 * E, 0.5 * E / 1e8, 20000 * int(100 * sqrt(E / 1e8) + 0.5) }')
+  # shellcheck disable=SC2086
+  "$dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -dem_youngs "$E" $scaled -porenet_bulk_modulus "$Kf" -dempore_out "$o" "$@" >"$o/run.log" 2>&1 ||
     { echo "E $E K_f $Kf: failed, see $o/run.log"; continue; }
   last=$(grep '^k=' "$o/run.log")
   get() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<" $last"; }

@@ -5,8 +5,8 @@
 # and a granular pack amplifies round-off, most of all in grains held by
 # fewer than three contacts (in 2D not held at all: a two-contact grain
 # drifted by 5e-3 r, already in the compaction). Measured: the grains with
-# three contacts or more within 5.7e-4 r, pressures within 1.2e-4 p_in
-# after 1.07e5 steps; the test allows 1e-3 r for those grains and 1e-3
+# three contacts or more within 5.7e-4 r, pressures within 8.4e-6 p_in
+# after 4.23e5 steps; the test allows 1e-3 r for those grains and 1e-3
 # p_in.
 set -eu
 dempore=$1
