@@ -67,6 +67,7 @@ PetscErrorCode DpCouplerCreate(MPI_Comm comm, DpCoupler *out)
   dp->sigma_h        = 1e5;
   dp->prep_tol       = 0.02;
   dp->prep_max_steps = 400000;
+  dp->prep_min_steps = 0;
   dp->settle_steps   = 5000;
   dp->drained_tol       = 1e-3;
   dp->drained_max_steps = 2000000;
@@ -171,6 +172,8 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(PetscOptionsReal("-dem_wall_stiffness", "Wall stiffness k_w (N/m); default 0.5 E r_mean (overlaps of 1 % of r at 100 kPa)", NULL, dp->wall_stiffness, &dp->wall_stiffness, NULL));
   PetscCall(PetscOptionsReal("-dem_prep_tol", "Compaction ends when every wall stress is within this fraction of its target", NULL, dp->prep_tol, &dp->prep_tol, NULL));
   PetscCall(PetscOptionsInt("-dem_prep_max_steps", "Compaction: give up after this many DEM steps", NULL, dp->prep_max_steps, &dp->prep_max_steps, NULL));
+  PetscCall(PetscOptionsInt("-dem_prep_min_steps", "Compaction: at least this many DEM steps (large packs, whose walls meet their stresses before the interior is dense)", NULL, dp->prep_min_steps,
+                            &dp->prep_min_steps, NULL));
   PetscCall(PetscOptionsInt("-dem_settle_steps", "DEM steps after bonding, before the scene", NULL, dp->settle_steps, &dp->settle_steps, NULL));
   PetscCall(PetscOptionsReal("-dem_drained_tol", "Drained test (poromechanics scenes): a load stage ends when the height's range over a period of the sample's ringing is below this fraction of the stage's displacement", NULL,
                              dp->drained_tol, &dp->drained_tol, NULL));
@@ -720,19 +723,32 @@ PetscErrorCode DpCouplerPrepare(DpCoupler dp)
     steps += chunk;
     creep = fabs((dp->walls.pos[1] - dp->walls.pos[0]) * (dp->walls.pos[3] - dp->walls.pos[2]) / area - 1);
     PetscCall(report_prep(dp, "compact", steps));
-  } while ((DpWallsStressError(&dp->walls) > dp->prep_tol || creep > 1e-2 * dp->prep_tol) && steps < dp->prep_max_steps);
+  } while ((DpWallsStressError(&dp->walls) > dp->prep_tol || creep > 1e-2 * dp->prep_tol || steps < dp->prep_min_steps) && steps < dp->prep_max_steps);
   PetscCheck(steps < dp->prep_max_steps, dp->comm, PETSC_ERR_NOT_CONVERGED,
              "compaction did not settle at the confining stresses (within %g, area creep %g per %" PetscInt_FMT " steps) in %" PetscInt_FMT " steps (-dem_prep_max_steps)",
              dp->prep_tol, creep, chunk, dp->prep_max_steps);
 
+  PetscCall(PetscMalloc1(2 * dp->ngrain, &xy));
+  PetscCall(DpCouplerGatherGrains(dp, xy));
+  /* On a large pack the walls can meet their stresses, and the area stop
+   * creeping over a chunk, before the interior has felt them (1e5 grains
+   * after 2000 steps: 0.09 contacts per grain); a jammed frictional pack
+   * has three or more, so fewer than two is a pack still loose. */
+  if (dp->ngrain >= 50) {
+    PetscInt ncontact;
+    DpBond  *contact;
+    PetscCall(DpBondsAtContacts(dp->ngrain, xy, dp->radius, dp->bond_gap_tol, 1, dp->bond_lambda, dp->thickness, &ncontact, &contact));
+    PetscCall(PetscFree(contact));
+    PetscCheck(2.0 * ncontact / dp->ngrain >= 2, dp->comm, PETSC_ERR_NOT_CONVERGED,
+               "compaction ended after %" PetscInt_FMT " steps with %.2f contacts per grain: the walls met their stresses before the pack's interior felt them; give it more steps with -dem_prep_min_steps",
+               steps, 2.0 * ncontact / dp->ngrain);
+  }
   /* Bonds at the contacts of the compacted pack, stress free as made. */
   if (dp->bond_par.sigma_t > 0) {
-    PetscCall(PetscMalloc1(2 * dp->ngrain, &xy));
-    PetscCall(DpCouplerGatherGrains(dp, xy));
     PetscCall(DpBondsAtContacts(dp->ngrain, xy, dp->radius, dp->bond_gap_tol, dp->bond_fraction, dp->bond_lambda, dp->thickness, &dp->nbond, &dp->bond));
-    PetscCall(PetscFree(xy));
     PetscCall(PetscCalloc1(dp->nbond, &dp->bond_auth));
   }
+  PetscCall(PetscFree(xy));
   PetscCall(DpCouplerRunSteps(dp, dp->settle_steps));
   PetscCall(report_prep(dp, "bonded", dp->settle_steps));
   PetscCall(PetscPrintf(dp->comm, "dempore: %" PetscInt_FMT " bonds (%.2f per grain), %" PetscInt_FMT " broken while settling\n", dp->nbond,

@@ -50,7 +50,7 @@ struct _p_DpCoupler {
   double    rsmall, rlarge;              /* smallest and largest radius of the sample */
   double    dt, skin, damping, thickness, sigma_v, sigma_h, wall_stiffness;
   double    prep_tol;
-  PetscInt  prep_max_steps, settle_steps;
+  PetscInt  prep_max_steps, prep_min_steps, settle_steps;
   double    drained_tol; /* drained test: a stage is at rest below this height range / displacement */
   PetscInt  drained_max_steps;
   double   *radius; /* per grain (id - 1) */

@@ -6,11 +6,11 @@
  * arcs close around every grain), so the effective stress is sigma - p.
  * The volume coefficient alpha_v = dV_pore / dV_bulk is measured: the swept
  * pore volume excludes the fluid between the hull and the walls (porenet's
- * outer regions are off), so alpha_v < 1 on small samples (0.80 on 200
- * grains). Measured with alpha_v^2 instead, c came out 1.5x too large
- * against the DEM. With alpha_s = 1 the Skempton coefficient predicted for
- * stiff brine is 1 / alpha_s = 1; cases/terzaghi measures 0.95 at its first
- * report. */
+ * outer regions are off), so alpha_v < 1 on small samples (0.87 on 200
+ * grains between rigid platens). With alpha_s = 1 the Skempton coefficient
+ * predicted for stiff brine is about 1; cases/terzaghi measures 0.998
+ * against 0.999 on the lattice at its first report, and the settlement
+ * follows (q - p) / K_v within 1 % there, as alpha_s = 1 says. */
 #ifndef DP_SCENE_UTIL_H
 #define DP_SCENE_UTIL_H
 #include "coupler_impl.h"

@@ -17,7 +17,7 @@ for run in ${INTERVALS:-1000 100 10 1 1000:split 100:split 10:split}; do
   start=$(date +%s.%N)
   if ! "$dempore" -options_file "$top/cases/uniaxial_flow/case.opts" -coupler_interval "$n" "${split[@]}" -dempore_out "$o" "$@" >"$o/run.log" 2>&1; then
     printf "%-12s failed at step %s: %s\n" "${run/:/ }" "$(grep '^t ' "$o/run.log" | tail -1 | awk '{print $5}')" \
-      "$(grep -m1 -A2 'Error Message' "$o/run.log" | tail -1 | sed 's/^\[0\]PETSC ERROR: //')"
+      "$(grep -m1 -A1 'Error Message' "$o/run.log" | tail -1 | sed 's/^\[0\]PETSC ERROR: //; s/;.*//')"
     continue
   fi
   end=$(date +%s.%N)

@@ -4,10 +4,10 @@
 # must finish and reproduce the same sample coupled every 10 DEM steps
 # without the split: outflow and pressure-profile errors against 1D
 # diffusion within 0.05 of that run's, and pore pressures within its range
-# widened by 0.1 p_in (measured with 4 Gauss-Seidel sweeps per step: 0.350
-# against 0.343, 0.085 against 0.080, [-2381, 9495] against [-2053, 9500]
+# widened by 0.1 p_in (measured with 4 Gauss-Seidel sweeps per step: 0.051
+# against 0.072, 0.053 against 0.061, [-1233, 9840] against [-704, 9841]
 # Pa). The inflow is not compared: the sweeps lag at the inlet, where pores
-# drain in less than a DEM step (0.350 against 0.287; 0.30 at 16 sweeps).
+# drain in less than a DEM step (0.153 against 0.111).
 set -u
 dempore=$1
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
