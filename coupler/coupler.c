@@ -123,14 +123,14 @@ static PetscErrorCode lattice_shape(DpCoupler dp)
   double best = PETSC_MAX_REAL;
 
   PetscFunctionBeginUser;
-  PetscCheck(dp->rmin == dp->rmax && dp->layer_fraction == 0, dp->comm, PETSC_ERR_ARG_INCOMP, "-dem_lattice takes grains of one radius (-dem_rmin %g = -dem_rmax %g) and one layer", dp->rmin, dp->rmax);
+  PetscCheck(dp->rmin == dp->rmax && dp->layer_fraction == 0, dp->comm, PETSC_ERR_ARG_INCOMP, "-dem_lattice takes grains of one radius (-dem_rmin = -dem_rmax; given %g and %g) and one layer", dp->rmin, dp->rmax);
   for (PetscInt cols = 1; cols <= dp->ngrain; cols++) {
     double miss;
     if (dp->ngrain % cols) continue;
     miss = fabs(log((dp->ngrain / cols) * sqrt(3.0) / (2.0 * cols) / dp->aspect));
     if (miss < best) best = miss, dp->lattice_cols = cols, dp->lattice_rows = dp->ngrain / cols;
   }
-  PetscCheck(best < log(1.5), dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_lattice: %" PetscInt_FMT " grains make no lattice within a factor 1.5 of -dem_aspect %g (the nearest is %" PetscInt_FMT " x %" PetscInt_FMT "); choose a grain count with a factor near sqrt(n sqrt(3) / (2 aspect))",
+  PetscCheck(best < log(1.5), dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_lattice: %" PetscInt_FMT " grains make no lattice within a factor 1.5 of -dem_aspect %g (the nearest is %" PetscInt_FMT " rows of %" PetscInt_FMT "); choose a grain count with a factor near sqrt(n sqrt(3) / (2 aspect))",
              dp->ngrain, dp->aspect, dp->lattice_rows, dp->lattice_cols);
   PetscFunctionReturn(0);
 }
