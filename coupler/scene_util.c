@@ -84,14 +84,9 @@ static PetscErrorCode gather_disks(DpCoupler dp, PnDisk *disk)
   PetscFunctionReturn(0);
 }
 
-/* The change of the total swept pore volume (the volume whose change is
- * the fluid taken in, porenet.h) from the state the network `probe` was
- * built on to the present grains (rank 0), to first order: the strain of
- * a drained stage is about 1e-4, and an update between the two states
- * could peel or restore a hull cell, a jump larger than the change
- * measured (it made alpha 0.08 on stiffer grains). The probe is built with
- * the coupled network's options (with -porenet_outer_regions the volumes
- * include the fluid out to the walls here too). */
+/* A network of the present grains (rank 0) with the coupled network's
+ * options (with -porenet_outer_regions the volumes include the fluid out
+ * to the walls here too). */
 static PetscErrorCode probe_network(DpCoupler dp, PnNetwork *probe)
 {
   PnDisk *disk;
@@ -111,6 +106,12 @@ static PetscErrorCode probe_network(DpCoupler dp, PnNetwork *probe)
   PetscFunctionReturn(0);
 }
 
+/* The change of the total swept pore volume (the volume whose change is
+ * the fluid taken in, porenet.h) from the state `probe` was built on to
+ * the present grains (rank 0), to first order: the strain of a drained
+ * stage is about 1e-4, and an update between the two states could peel or
+ * restore a hull cell, a jump larger than the change measured (it made
+ * alpha 0.08 on stiffer grains). */
 static PetscErrorCode swept_change(DpCoupler dp, PnNetwork probe, double *dV)
 {
   PnDisk *disk;
