@@ -39,11 +39,11 @@ static double pair_uniform(PetscInt i, PetscInt j)
   return (double)(z >> 11) / 9007199254740992.0;
 }
 
-PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double fraction, double lambda, double h, PetscInt *nbond,
-                                 DpBond **bonds)
+PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double fraction, double lambda, double h, PetscInt *ncontact,
+                                 PetscInt *nbond, DpBond **bonds)
 {
   double   lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {PETSC_MIN_REAL, PETSC_MIN_REAL}, rmax = 0, cell;
-  PetscInt nx, ny, *head, *next, cap = 4 * n + 16, nb = 0;
+  PetscInt nx, ny, *head, *next, cap = 4 * n + 16, nb = 0, nc = 0;
   DpBond  *b;
 
   PetscFunctionBeginUser;
@@ -73,7 +73,9 @@ PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, 
           double dx = xy[2 * j] - xy[2 * i], dy = xy[2 * j + 1] - xy[2 * i + 1], L;
           if (j <= i) continue;
           L = sqrt(dx * dx + dy * dy);
-          if (L - r[i] - r[j] > gap_tol || pair_uniform(i, j) >= fraction) continue;
+          if (L - r[i] - r[j] > gap_tol) continue;
+          nc++;
+          if (pair_uniform(i, j) >= fraction) continue;
           if (nb == cap) {
             DpBond *grown;
             PetscCall(PetscMalloc1(2 * cap, &grown));
@@ -89,7 +91,8 @@ PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, 
         }
   }
   PetscCall(PetscFree2(head, next));
-  *nbond = nb;
-  *bonds = b;
+  *ncontact = nc;
+  *nbond    = nb;
+  *bonds    = b;
   PetscFunctionReturn(0);
 }

@@ -70,8 +70,9 @@ void DpBondUnpack(const double *buf, DpBond *b);
 /* Bonds between pairs of disks whose surface gap is at most gap_tol (m),
  * each pair kept with probability fraction (a hash of the pair, the same on
  * every rank and run), with rest length the present centre distance and
- * cross-section 2 lambda min(r) h. O(n) with a cell list. */
-PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double fraction, double lambda, double h, PetscInt *nbond,
-                                 DpBond **bonds);
+ * cross-section 2 lambda min(r) h; ncontact counts every such pair, bonded
+ * or not. O(n) with a cell list. */
+PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double fraction, double lambda, double h, PetscInt *ncontact,
+                                 PetscInt *nbond, DpBond **bonds);
 
 #endif

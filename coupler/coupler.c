@@ -346,6 +346,14 @@ PetscErrorCode DpCouplerGatherGrains(DpCoupler dp, double *xy)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode DpCouplerGatherDisks(DpCoupler dp, PnDisk *disk)
+{
+  PetscFunctionBeginUser;
+  lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
+  for (PetscInt i = 0; disk && i < dp->ngrain; i++) disk[i] = (PnDisk){.x = dp->gather[3 * i], .y = dp->gather[3 * i + 1], .r = dp->radius[i]};
+  PetscFunctionReturn(0);
+}
+
 /* The bonds as porenet sees them: the list once, before set-up; then
  * their intact flags every coupling. */
 PetscErrorCode DpCouplerNetworkBonds(DpCoupler dp, PetscBool first)
@@ -366,12 +374,6 @@ PetscErrorCode DpCouplerNetworkBonds(DpCoupler dp, PetscBool first)
   PetscFunctionReturn(0);
 }
 
-/* The gathered grains as porenet disks (rank 0). */
-static void gathered_disks(DpCoupler dp)
-{
-  for (PetscInt i = 0; i < dp->ngrain; i++) dp->disk[i] = (PnDisk){.x = dp->gather[3 * i], .y = dp->gather[3 * i + 1], .r = dp->radius[i]};
-}
-
 /* A pore-network stage, collective: the grains gathered, rank0 (on rank 0)
  * turns them into pore forces, which reach every rank; timed as the
  * network's share and logged as event ev. */
@@ -382,11 +384,8 @@ static PetscErrorCode network_stage(DpCoupler dp, PetscLogEvent ev, PetscErrorCo
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&t0));
   PetscCall(PetscLogEventBegin(ev, 0, 0, 0, 0));
-  lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
-  if (dp->rank == 0) {
-    gathered_disks(dp);
-    PetscCall(rank0(dp, arg));
-  }
+  PetscCall(DpCouplerGatherDisks(dp, dp->rank == 0 ? dp->disk : NULL));
+  if (dp->rank == 0) PetscCall(rank0(dp, arg));
   PetscCallMPI(MPI_Bcast(dp->pore_force, (int)(2 * dp->ngrain), MPI_DOUBLE, 0, dp->comm));
   PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   PetscCall(PetscTime(&t1));
@@ -563,8 +562,7 @@ static PetscErrorCode generate_pack(DpCoupler dp, PnPack *pack)
   PetscFunctionBeginUser;
   if (dp->lattice) {
     PetscCall(PnPackTriangular(dp->rmin, 0, dp->lattice_rows, dp->lattice_cols, pack));
-    pack->has_box = PETSC_FALSE;
-    PetscCall(PnPackGetBox(pack, pack->box));
+    PetscCall(PnPackGetBox(pack, pack->box)); /* no box given: the disks' bounding box */
     PetscFunctionReturn(0);
   }
   if (f == 0) {
@@ -733,22 +731,24 @@ PetscErrorCode DpCouplerPrepare(DpCoupler dp)
   /* On a large pack the walls can meet their stresses, and the area stop
    * creeping over a chunk, before the interior has felt them (1e5 grains
    * after 2000 steps: 0.09 contacts per grain); a jammed frictional pack
-   * has three or more, so fewer than two is a pack still loose. */
-  if (dp->ngrain >= 50) {
-    PetscInt ncontact;
-    DpBond  *contact;
-    PetscCall(DpBondsAtContacts(dp->ngrain, xy, dp->radius, dp->bond_gap_tol, 1, dp->bond_lambda, dp->thickness, &ncontact, &contact));
-    PetscCall(PetscFree(contact));
-    PetscCheck(2.0 * ncontact / dp->ngrain >= 2, dp->comm, PETSC_ERR_NOT_CONVERGED,
+   * has three or more, so fewer than two (on 50 grains or more, where the
+   * boundary does not dominate) is a pack still loose. */
+  /* Bonds at the contacts of the compacted pack, stress free as made. */
+  {
+    const PetscBool bonded = dp->bond_par.sigma_t > 0 ? PETSC_TRUE : PETSC_FALSE;
+    PetscInt        ncontact, nbond;
+    DpBond         *bond;
+    PetscCall(DpBondsAtContacts(dp->ngrain, xy, dp->radius, dp->bond_gap_tol, bonded ? dp->bond_fraction : 0, dp->bond_lambda, dp->thickness, &ncontact, &nbond, &bond));
+    PetscCall(PetscFree(xy));
+    PetscCheck(dp->ngrain < 50 || 2.0 * ncontact / dp->ngrain >= 2, dp->comm, PETSC_ERR_NOT_CONVERGED,
                "compaction ended after %" PetscInt_FMT " steps with %.2f contacts per grain: the walls met their stresses before the pack's interior felt them; give it more steps with -dem_prep_min_steps",
                steps, 2.0 * ncontact / dp->ngrain);
+    if (bonded) {
+      dp->nbond = nbond;
+      dp->bond  = bond;
+      PetscCall(PetscCalloc1(dp->nbond, &dp->bond_auth));
+    } else PetscCall(PetscFree(bond));
   }
-  /* Bonds at the contacts of the compacted pack, stress free as made. */
-  if (dp->bond_par.sigma_t > 0) {
-    PetscCall(DpBondsAtContacts(dp->ngrain, xy, dp->radius, dp->bond_gap_tol, dp->bond_fraction, dp->bond_lambda, dp->thickness, &dp->nbond, &dp->bond));
-    PetscCall(PetscCalloc1(dp->nbond, &dp->bond_auth));
-  }
-  PetscCall(PetscFree(xy));
   PetscCall(DpCouplerRunSteps(dp, dp->settle_steps));
   PetscCall(report_prep(dp, "bonded", dp->settle_steps));
   PetscCall(PetscPrintf(dp->comm, "dempore: %" PetscInt_FMT " bonds (%.2f per grain), %" PetscInt_FMT " broken while settling\n", dp->nbond,

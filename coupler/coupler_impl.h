@@ -143,4 +143,6 @@ static inline double DpGrainMass(DpCoupler dp, double r)
 double DpCouplerSceneTime(DpCoupler dp);
 /* Gathered grain positions (x, y per grain, all ranks); valid after a coupling. */
 PetscErrorCode DpCouplerGatherGrains(DpCoupler dp, double *xy);
+/* The same as porenet disks, where disk is not NULL (collective). */
+PetscErrorCode DpCouplerGatherDisks(DpCoupler dp, PnDisk *disk);
 #endif

@@ -71,19 +71,6 @@ PetscErrorCode DpDrainedStage(DpCoupler dp, double sigma, double *H)
   PetscFunctionReturn(0);
 }
 
-/* The present disks (every rank). */
-static PetscErrorCode gather_disks(DpCoupler dp, PnDisk *disk)
-{
-  double *xy;
-
-  PetscFunctionBeginUser;
-  PetscCall(PetscMalloc1(2 * dp->ngrain, &xy));
-  PetscCall(DpCouplerGatherGrains(dp, xy));
-  for (PetscInt i = 0; i < dp->ngrain; i++) disk[i] = (PnDisk){.x = xy[2 * i], .y = xy[2 * i + 1], .r = dp->radius[i]};
-  PetscCall(PetscFree(xy));
-  PetscFunctionReturn(0);
-}
-
 /* A network of the present grains (rank 0) with the coupled network's
  * options (with -porenet_outer_regions the volumes include the fluid out
  * to the walls here too). */
@@ -93,7 +80,7 @@ static PetscErrorCode probe_network(DpCoupler dp, PnNetwork *probe)
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc1(dp->ngrain, &disk));
-  PetscCall(gather_disks(dp, disk));
+  PetscCall(DpCouplerGatherDisks(dp, disk));
   if (dp->rank == 0) {
     PetscCall(PnNetworkCreate(probe));
     PetscCall(PnNetworkSetFromOptions(*probe));
@@ -120,7 +107,7 @@ static PetscErrorCode swept_change(DpCoupler dp, PnNetwork probe, double *dV)
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc1(dp->ngrain, &disk));
-  PetscCall(gather_disks(dp, disk));
+  PetscCall(DpCouplerGatherDisks(dp, disk));
   *dV = 0;
   if (dp->rank == 0) {
     PetscCall(PnNetworkGetSizes(probe, &npore, NULL));

@@ -210,9 +210,9 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
        * whole extra row of throats: Terzaghi's pressures on a lattice then
        * lagged by 2 %.) No shorter than the gap: an opening wider than it
        * is deep resists by its entrance, a slot about as long as wide. */
-      const PnDisk *a = &net->grain[th->a], *b = &net->grain[th->b];
-      const double  edge = PetscSqrtReal(PetscSqr(b->x - a->x) + PetscSqr(b->y - a->y));
-      L = PetscMax(PetscAbsReal((b->x - a->x) * (np[1] - a->y) - (b->y - a->y) * (np[0] - a->x)) / edge, net->throat_gap[t]);
+      const PnDisk *a = &net->grain[th->a];
+      const double *u = &net->throat_dir[2 * t];
+      L = PetscMax(PetscAbsReal(u[0] * (np[1] - a->y) - u[1] * (np[0] - a->x)), net->throat_gap[t]);
     }
     net->throat_length[t] = PetscMax(L, min_length);
   }

@@ -27,7 +27,7 @@ set_tests_properties(dempore_uniaxial_steady PROPERTIES TIMEOUT 300)
 # settles to q H / K_v of the test's reloading, and unloading and reloading
 # give the same modulus. Each height is at rest within -dem_drained_tol
 # (1e-3) of its stage's displacement, so each modulus is within 2e-3, their
-# ratio within 4e-3 (measured: U_end 1.00007, the moduli equal to 1e-6).
+# ratio within 4e-3 (measured: U_end 0.99994, the moduli within 8.5e-4).
 add_test(NAME dempore_drained_step COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore> "U_end>0.996 U_end<1.004 Kv/Kv_unload~0.004" --
          -options_file ${CMAKE_SOURCE_DIR}/cases/terzaghi/case.opts -porenet_viscosity 1e-5 -coupler_steps 300000 -coupler_report 20000)
 set_tests_properties(dempore_drained_step PROPERTIES TIMEOUT 300)
@@ -36,7 +36,8 @@ set_tests_properties(dempore_drained_step PROPERTIES TIMEOUT 300)
 # issue's targets: max |U - U_theory| <= 0.01 over 0.01 <= T_v <= 2, c_v
 # fitted to the settlement within 5 % of the one predicted from the DEM's
 # K_v and the network's k and n, and the Skempton coefficient of the step
-# within 1 % of alpha / (K_v S) (about 2.5 minutes).
+# within 1 % of alpha / (K_v S) (measured 0.0051, 0.982, 0.998 against
+# 0.999; 70 s alone, 2.5 minutes beside another run).
 add_test(NAME dempore_terzaghi_lattice COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.sh $<TARGET_FILE:dempore> "err_U<0.01 cv_fit/cv~0.05 B/B_theory~0.01" --
          -options_file ${CMAKE_SOURCE_DIR}/cases/terzaghi/case.opts -options_file ${CMAKE_SOURCE_DIR}/cases/terzaghi/lattice.opts)
 set_tests_properties(dempore_terzaghi_lattice PROPERTIES TIMEOUT 900)

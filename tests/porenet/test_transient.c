@@ -110,7 +110,6 @@ static double swept_gradient_error(double eps)
   PnNetwork     net;
   PnDisk       *moved;
   double       *pred, *V0, err = 0, dmax = 0;
-  const double *G;
   OK(PnPackRandom(400, 0.5e-4, 1e-4, 0.75, 3, 0.02, &pack));
   OK(PnNetworkCreate(&net));
   OK(PnNetworkSetDisks(net, pack.n, pack.disk));
@@ -118,14 +117,7 @@ static double swept_gradient_error(double eps)
   OK(PnNetworkSetUp(net));
   OK(PetscMalloc3(pack.n, &moved, net->npore, &pred, net->npore, &V0));
   for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){pack.disk[i].x + eps * pack.disk[i].r * cos(2.4 * i), pack.disk[i].y + eps * pack.disk[i].r * sin(2.4 * i), pack.disk[i].r};
-  OK(PnNetworkGetSweptGradient(net, &G));
-  for (PetscInt i = 0; i < net->npore; i++) {
-    pred[i] = 0;
-    for (PetscInt k = net->cell_ptr[i]; k < net->cell_ptr[i + 1]; k++) {
-      const PetscInt g = net->cell_grain[k];
-      pred[i] += (G[2 * k] * (moved[g].x - pack.disk[g].x) + G[2 * k + 1] * (moved[g].y - pack.disk[g].y)) * net->h;
-    }
-  }
+  OK(PnNetworkGetLinearSweptChange(net, moved, pred));
   OK(PetscArraycpy(V0, net->pore_swept, net->npore));
   {
     PnUpdateInfo info;
