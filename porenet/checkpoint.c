@@ -52,9 +52,11 @@ PetscErrorCode PnNetworkCheckpoint(PnNetwork net, hid_t g)
     PetscCall(PnH5WriteDataset(g, "split_dV", H5T_NATIVE_DOUBLE, 1, dims, net->split_dV, "m^3"));
     PetscCall(PnH5WriteScalarAttribute(g, "split_outflow", net->split_outflow));
   }
-  /* The preconditioner is not saved: the next solve of the running
-   * network builds a fresh one, as the restored network's first does. */
-  net->pc_age = net->pc_reuse_max;
+  /* Neither the preconditioner nor the last pressure change is saved: the
+   * next solve of the running network builds a fresh preconditioner and
+   * starts from the pressures, as the restored network's first does. */
+  net->pc_age     = net->pc_reuse_max;
+  net->dp_last_dt = 0;
   PetscFunctionReturn(0);
 }
 

@@ -746,6 +746,7 @@ PetscErrorCode PnNetworkSetPressures(PnNetwork net, const double *p)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscArraycpy(net->pressure, p, net->npore));
+  net->dp_last_dt = 0; /* the last solve's change no longer leads to these */
   PetscFunctionReturn(0);
 }
 

@@ -78,7 +78,12 @@ struct _p_PnNetwork {
 
   /* solver: fixed CSR pattern filled in place */
   Mat       A, P; /* P: the matrix the preconditioner was built from */
-  Vec       x, rhs, r;
+  Vec       x, rhs, r, guess;
+  /* the last transient solve's pressure change and its time step (0: none),
+   * from which the next solve's first guess is extrapolated */
+  Vec       dp_last;
+  double    dp_last_dt;
+  double    pc_dt; /* time step of the matrix the preconditioner was built from (0: steady) */
   PetscBool true_residual_check; /* a direct solve (preonly) has none to make */
   KSP       ksp;
   PetscInt *diag_pos, *throat_pos; /* throat_pos: 2 per interior throat */

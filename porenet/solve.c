@@ -28,6 +28,8 @@ PetscErrorCode PnNetworkFreeSolver(PnNetwork net)
   PetscCall(VecDestroy(&net->x));
   PetscCall(VecDestroy(&net->rhs));
   PetscCall(VecDestroy(&net->r));
+  PetscCall(VecDestroy(&net->guess));
+  PetscCall(VecDestroy(&net->dp_last));
   PetscCall(PetscFree(net->diag_pos));
   PetscCall(PetscFree(net->throat_pos));
   PetscCall(PetscFree(net->cluster));
@@ -56,10 +58,14 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     if (m != n) keep_pc = PETSC_FALSE;
   }
   if (keep_pc) {
-    Mat P = net->P;
+    /* the pressure history too belongs to the same pores */
+    Mat P  = net->P;
+    Vec dp = net->dp_last;
     PetscCall(PetscObjectReference((PetscObject)P));
+    PetscCall(PetscObjectReference((PetscObject)dp));
     PetscCall(PnNetworkFreeSolver(net));
-    net->P = P;
+    net->P       = P;
+    net->dp_last = dp;
   } else {
     PetscCall(PnNetworkFreeSolver(net));
     /* another number of pores: the KSP must forget the old operator.
@@ -131,6 +137,11 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
   net->nnz = nnz;
   PetscCall(MatCreateVecs(net->A, &net->x, &net->rhs));
   PetscCall(VecDuplicate(net->x, &net->r));
+  PetscCall(VecDuplicate(net->x, &net->guess));
+  if (!net->dp_last) {
+    PetscCall(VecDuplicate(net->x, &net->dp_last));
+    net->dp_last_dt = 0;
+  }
   PetscCall(PetscFree(ia));
   PetscCall(PetscFree(ja));
   PetscCall(PetscFree(ent));
@@ -286,6 +297,40 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
   PetscFunctionReturn(0);
 }
 
+/* The first guess: the last pressures or, after a transient solve, their
+ * linear extrapolation over dt, whichever leaves the smaller residual (a
+ * step in a boundary pressure or a burst of invasion makes the
+ * extrapolation the worse one). A better guess saves iterations only: the
+ * answer meets the same tolerance either way. */
+static PetscErrorCode initial_guess(PnNetwork net, double dt)
+{
+  PetscScalar *g;
+  PetscReal    r_last, r_extrapolated;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArray(net->guess, &g));
+  PetscCall(PetscArraycpy(g, net->pressure, net->npore));
+  PetscCall(VecRestoreArray(net->guess, &g));
+  if (dt > 0 && net->dp_last_dt > 0) {
+    PetscCall(MatResidual(net->A, net->rhs, net->guess, net->r));
+    PetscCall(VecNorm(net->r, NORM_2, &r_last));
+    PetscCall(VecWAXPY(net->x, dt / net->dp_last_dt, net->dp_last, net->guess));
+    PetscCall(MatResidual(net->A, net->rhs, net->x, net->r));
+    PetscCall(VecNorm(net->r, NORM_2, &r_extrapolated));
+    if (r_extrapolated < r_last) PetscCall(VecCopy(net->x, net->guess));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* A preconditioner built for another time step (or for the steady system)
+ * has the wrong storage diagonal: reused, it costs more iterations than a
+ * fresh one (25 against 3 at 2e5 pores, steady to dt = 1e-6 s). */
+static PetscBool preconditioner_fits_dt(PnNetwork net, double dt)
+{
+  if (dt <= 0 || net->pc_dt <= 0) return dt <= 0 && net->pc_dt <= 0 ? PETSC_TRUE : PETSC_FALSE;
+  return dt < 2 * net->pc_dt && net->pc_dt < 2 * dt ? PETSC_TRUE : PETSC_FALSE;
+}
+
 static PetscErrorCode solve(PnNetwork net, double dt)
 {
   PetscInt           nsealed = 0, its;
@@ -300,7 +345,8 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   PetscCall(PetscLogEventEnd(PN_EVENT_ASSEMBLE, 0, 0, 0, 0));
   if (nsealed) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " pores sealed from every fixed-pressure side keep their pressure\n", nsealed));
   PetscCall(PetscLogEventBegin(PN_EVENT_SOLVE, 0, 0, 0, 0));
-  fresh = net->pc_age >= net->pc_reuse_max ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(initial_guess(net, dt));
+  fresh = net->pc_age >= net->pc_reuse_max || !preconditioner_fits_dt(net, dt) ? PETSC_TRUE : PETSC_FALSE;
   for (;;) {
     if (fresh) {
       /* the preconditioner is built from the matrix being solved */
@@ -310,9 +356,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     }
     PetscCall(KSPSetOperators(net->ksp, net->A, net->P));
     PetscCall(KSPSetReusePreconditioner(net->ksp, fresh ? PETSC_FALSE : PETSC_TRUE));
-    PetscCall(VecGetArray(net->x, &x));
-    PetscCall(PetscArraycpy(x, net->pressure, net->npore));
-    PetscCall(VecRestoreArray(net->x, &x));
+    PetscCall(VecCopy(net->guess, net->x));
     PetscCall(KSPSolve(net->ksp, net->rhs, net->x));
     PetscCall(KSPGetConvergedReason(net->ksp, &reason));
     PetscCall(KSPGetIterationNumber(net->ksp, &its));
@@ -355,6 +399,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   net->last_iterations = its;
   if (fresh) {
     net->pc_age            = 0;
+    net->pc_dt             = dt;
     net->pc_iterations_ref = its;
   } else if (its > 2 * net->pc_iterations_ref + 4) net->pc_age = net->pc_reuse_max; /* reuse no longer pays */
   net->pc_age++;
@@ -365,6 +410,13 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     for (PetscInt i = 0; i < net->npore; i++)
       if (net->phase[i] == PN_FILLING) net->fill_volume[i] += net->pore_swept[i] - net->volume_prev[i];
   PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
+  {
+    PetscScalar *dp;
+    PetscCall(VecGetArray(net->dp_last, &dp));
+    for (PetscInt i = 0; i < net->npore; i++) dp[i] = x[i] - net->pressure[i];
+    PetscCall(VecRestoreArray(net->dp_last, &dp));
+    net->dp_last_dt = dt > 0 ? dt : 0;
+  }
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));
   PetscCall(VecRestoreArray(net->x, &x));
   net->have_volume_prev = PETSC_TRUE;

@@ -1,5 +1,6 @@
 /* porenet per-coupling-step cost on random packs.
- * For one pack: the from-scratch build, then -bench_steps coupling steps of
+ * For one pack: the from-scratch build, -bench_warmup untimed coupling steps,
+ * then -bench_steps timed coupling steps of
  * (small random displacement -> update -> geometry -> assemble -> transient
  * solve warm-started from the previous pressures -> forces), timed by the
  * library's own PETSc log events. Prints one table row.
@@ -26,7 +27,7 @@ int main(int argc, char **argv)
 {
   char           pack_path[PETSC_MAX_PATH_LEN] = "", label[64] = "iterative", motion[16] = "drift";
   PetscBool      drift;
-  PetscInt       steps = 10, npore, nthroat, its_total = 0;
+  PetscInt       steps = 30, warmup = 10, npore, nthroat, its_total = 0;
   PnPack         pack;
   PnNetwork      net;
   PnDisk        *moved;
@@ -39,6 +40,7 @@ int main(int argc, char **argv)
   PetscOptionsBegin(PETSC_COMM_SELF, NULL, "Benchmark", NULL);
   PetscCall(PetscOptionsString("-bench_pack", "Pack file", NULL, pack_path, pack_path, sizeof(pack_path), NULL));
   PetscCall(PetscOptionsInt("-bench_steps", "Coupling steps to time", NULL, steps, &steps, NULL));
+  PetscCall(PetscOptionsInt("-bench_warmup", "Coupling steps run before the timed ones", NULL, warmup, &warmup, NULL));
   PetscCall(PetscOptionsReal("-bench_jitter", "Largest displacement of a grain per step, in mean radii", NULL, jitter, &jitter, NULL));
   PetscCall(PetscOptionsReal("-bench_dt", "Coupling interval (s): 10 DEM steps of 1e-7 s", NULL, dt, &dt, NULL));
   PetscCall(PetscOptionsString("-bench_label", "Solver label for the table", NULL, label, label, sizeof(label), NULL));
@@ -74,14 +76,19 @@ int main(int argc, char **argv)
   rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 1);
   for (PetscInt i = 0; i < 2 * pack.n; i++) velocity[i] = jitter * (2 * gsl_rng_uniform(rng) - 1);
-  t_update = event_seconds(PN_EVENT_UPDATE);
-  t_geom   = event_seconds(PN_EVENT_GEOMETRY);
-  t_asm    = event_seconds(PN_EVENT_ASSEMBLE);
-  t_solve  = event_seconds(PN_EVENT_SOLVE);
-  t_forces = event_seconds(PN_EVENT_FORCES);
-  PetscCall(PetscTime(&w0));
-  for (PetscInt s = 0; s < steps; s++) {
+  for (PetscInt s = 0; s < warmup + steps; s++) {
     PetscInt its;
+    if (s == warmup) {
+      /* the preconditioner's reuse and the warm start have reached their
+       * cycle: time from here */
+      t_update = event_seconds(PN_EVENT_UPDATE);
+      t_geom   = event_seconds(PN_EVENT_GEOMETRY);
+      t_asm    = event_seconds(PN_EVENT_ASSEMBLE);
+      t_solve  = event_seconds(PN_EVENT_SOLVE);
+      t_forces = event_seconds(PN_EVENT_FORCES);
+      PetscCall(PetscTime(&w0));
+      its_total = 0;
+    }
     for (PetscInt i = 0; i < pack.n; i++) {
       moved[i] = pack.disk[i];
       if (drift) {

@@ -19,6 +19,36 @@ static void jitter(const PnPack *pack, double amplitude, unsigned long seed, PnD
   gsl_rng_free(rng);
 }
 
+/* The pressures a network holds must meet the solver tolerance in its own
+ * last system, checked by an independent true residual: ||A x - b|| <=
+ * rtol ||b|| + the round-off of computing A x, m eps ||A||_F ||x|| (m the
+ * longest row). */
+static void assert_meets_solver_tolerance(PnNetwork net, const char *what)
+{
+  const double rtol = 1e-10;
+  Vec          x, r;
+  PetscScalar *xa;
+  PetscReal    rnorm, bnorm, anorm, xnorm, floor;
+  PetscInt     m;
+  OK(VecDuplicate(net->x, &x));
+  OK(VecDuplicate(net->x, &r));
+  OK(VecGetArray(x, &xa));
+  OK(PetscArraycpy(xa, net->pressure, net->npore));
+  OK(VecRestoreArray(x, &xa));
+  OK(MatMult(net->A, x, r));
+  OK(VecAXPY(r, -1.0, net->rhs));
+  OK(VecNorm(r, NORM_2, &rnorm));
+  OK(VecNorm(net->rhs, NORM_2, &bnorm));
+  OK(MatNorm(net->A, NORM_FROBENIUS, &anorm));
+  OK(VecNorm(x, NORM_2, &xnorm));
+  OK(MatSeqAIJGetMaxRowNonzeros(net->A, &m));
+  floor = m * PETSC_MACHINE_EPSILON * anorm * xnorm;
+  print_message("%s: true ||Ax - b|| = %.3g; rtol ||b|| = %.3g, round-off of Ax %.3g\n", what, rnorm, rtol * bnorm, floor);
+  assert_true(rnorm <= rtol * bnorm + floor);
+  OK(VecDestroy(&x));
+  OK(VecDestroy(&r));
+}
+
 /* A pore's pressure is set to a function of its grains; after a rebuild
  * every pore reported as kept must still carry the value of its grains. */
 static double grain_signature(const PnNetwork net, PetscInt p)
@@ -100,19 +130,14 @@ static void keeps_identities(void **state)
 }
 
 /* Transient steps under slow compaction, with and without reusing the
- * preconditioner. The answer obtained with a reused preconditioner must
- * meet the solver tolerance in its own system, checked by an independent
- * true residual: ||A x - b|| <= rtol ||b|| + the round-off of computing
- * A x, m eps ||A||_F ||x|| (m the longest row). */
+ * preconditioner: the reused one's answer meets the solver tolerance. */
 static void preconditioner_reuse_within_tolerance(void **state)
 {
-  const double   rtol = 1e-10, dt = 1e-4;
+  const double   dt    = 1e-4;
   const PetscInt steps = 8;
   PnPack         pack;
   PnNetwork      net[2];
   PnDisk        *moved;
-  Vec            x, r;
-  double         rnorm, bnorm;
   (void)state;
   OK(PnPackRandom(3000, 5e-5, 1e-4, 0.75, 19, 0.02, &pack));
   OK(PetscMalloc1(pack.n, &moved));
@@ -132,30 +157,51 @@ static void preconditioner_reuse_within_tolerance(void **state)
     }
   }
   assert_true(net[1]->pc_age > 1); /* it was reused */
-  OK(VecDuplicate(net[0]->x, &x));
-  OK(VecDuplicate(net[0]->x, &r));
-  {
-    PetscScalar *xa;
-    OK(VecGetArray(x, &xa));
-    OK(PetscArraycpy(xa, net[1]->pressure, net[1]->npore));
-    OK(VecRestoreArray(x, &xa));
+  assert_meets_solver_tolerance(net[1], "pc reuse: reused-preconditioner answer");
+  for (int k = 0; k < 2; k++) OK(PnNetworkDestroy(&net[k]));
+  OK(PetscFree(moved));
+  OK(PnPackFree(&pack));
+}
+
+/* Under steady compaction the pressures change smoothly: the first guess
+ * extrapolated from the last step must save iterations against starting
+ * from the last pressures (reset by setting them), and its answer meet the
+ * same tolerance. Then a step in the drained side's pressure, which the
+ * extrapolation knows nothing of, must still be solved to tolerance. */
+static void extrapolated_guess_saves_iterations(void **state)
+{
+  const double   dt    = 1e-4;
+  const PetscInt steps = 8;
+  PnPack         pack;
+  PnNetwork      net[2];
+  PnDisk        *moved;
+  PetscInt       its[2] = {0, 0};
+  (void)state;
+  OK(PnPackRandom(3000, 5e-5, 1e-4, 0.75, 23, 0.02, &pack));
+  OK(PetscMalloc1(pack.n, &moved));
+  for (int k = 0; k < 2; k++) {
+    net[k] = network_on(&pack);
+    OK(PnNetworkSetBoundary(net[k], PN_SIDE_YMAX, PN_BC_PRESSURE, 0));
+    OK(PnNetworkSetUp(net[k]));
   }
-  OK(MatMult(net[1]->A, x, r));
-  OK(VecAXPY(r, -1.0, net[1]->rhs));
-  OK(VecNorm(r, NORM_2, &rnorm));
-  OK(VecNorm(net[1]->rhs, NORM_2, &bnorm));
-  {
-    PetscReal anorm, xnorm, floor;
-    PetscInt  m;
-    OK(MatNorm(net[1]->A, NORM_FROBENIUS, &anorm));
-    OK(VecNorm(x, NORM_2, &xnorm));
-    OK(MatSeqAIJGetMaxRowNonzeros(net[1]->A, &m));
-    floor = m * PETSC_MACHINE_EPSILON * anorm * xnorm;
-    print_message("pc reuse: reused-preconditioner answer, true ||Ax - b|| = %.3g; rtol ||b|| = %.3g, round-off of Ax %.3g\n", rnorm, rtol * bnorm, floor);
-    assert_true(rnorm <= rtol * bnorm + floor);
+  for (PetscInt s = 1; s <= steps; s++) {
+    const double squeeze = 1 - 1e-5 * s;
+    for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){pack.disk[i].x, pack.box[2] + (pack.disk[i].y - pack.box[2]) * squeeze, pack.disk[i].r};
+    for (int k = 0; k < 2; k++) {
+      PetscInt n;
+      OK(PnNetworkUpdate(net[k], moved, NULL));
+      if (k) OK(PnNetworkSetPressures(net[k], net[k]->pressure));
+      OK(PnNetworkSolveTransient(net[k], dt));
+      OK(PnNetworkGetSolveInfo(net[k], &n, NULL));
+      if (s > 2) its[k] += n; /* from the third step on both have a history to use */
+    }
   }
-  OK(VecDestroy(&x));
-  OK(VecDestroy(&r));
+  print_message("iterations over steps 3-%d: %d extrapolated, %d from the last pressures\n", (int)steps, (int)its[0], (int)its[1]);
+  assert_true(its[0] < its[1]);
+  assert_meets_solver_tolerance(net[0], "extrapolated guess");
+  OK(PnNetworkSetBoundary(net[0], PN_SIDE_YMAX, PN_BC_PRESSURE, 1e3));
+  OK(PnNetworkSolveTransient(net[0], dt));
+  assert_meets_solver_tolerance(net[0], "extrapolated guess, after a step in the side's pressure");
   for (int k = 0; k < 2; k++) OK(PnNetworkDestroy(&net[k]));
   OK(PetscFree(moved));
   OK(PnPackFree(&pack));
@@ -219,21 +265,7 @@ static void flips_repair_moderate_motion(void **state)
    * and the answer still meets the solver tolerance on the new system */
   OK(PnNetworkSolveTransient(net, 1e-6));
   assert_true(net->P != net->A);
-  {
-    Vec          r;
-    PetscScalar *x;
-    double       rnorm, bnorm;
-    OK(VecDuplicate(net->x, &r));
-    OK(VecGetArray(net->x, &x));
-    OK(PetscArraycpy(x, net->pressure, net->npore));
-    OK(VecRestoreArray(net->x, &x));
-    OK(MatMult(net->A, net->x, r));
-    OK(VecAXPY(r, -1.0, net->rhs));
-    OK(VecNorm(r, NORM_2, &rnorm));
-    OK(VecNorm(net->rhs, NORM_2, &bnorm));
-    assert_true(rnorm <= 1e-10 * bnorm * (1 + 1e-6));
-    OK(VecDestroy(&r));
-  }
+  assert_meets_solver_tolerance(net, "after flips, the old preconditioner");
   OK(PetscFree(moved));
   OK(PnNetworkDestroy(&net));
   OK(PnPackFree(&pack));
@@ -242,6 +274,6 @@ static void flips_repair_moderate_motion(void **state)
 int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {cmocka_unit_test(keeps_identities), cmocka_unit_test(flips_repair_moderate_motion),
-                                     cmocka_unit_test(preconditioner_reuse_within_tolerance)};
+                                     cmocka_unit_test(preconditioner_reuse_within_tolerance), cmocka_unit_test(extrapolated_guess_saves_iterations)};
   return RUN(tests);
 }
