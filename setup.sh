@@ -16,6 +16,10 @@ packages=(
   libgsl-dev libqhull-dev libcmocka-dev libpng-dev
   libliggghts-dev g++
   python3-numpy python3-matplotlib python3-h5py
+  # the BLAS behind PETSc's CHOLMOD factor: the reference BLAS Debian
+  # installs by default made its triangular solves and factorisation the
+  # bulk of a coupling step; serial, since MPI ranks already share the cores
+  libopenblas0-serial
 )
 
 missing=()
