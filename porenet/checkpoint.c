@@ -2,7 +2,9 @@
  * stopped. The cells are kept as they are, not triangulated again: a
  * repaired network numbers its pores in the order its history left them,
  * and the pore order is the matrix's, so a rebuilt one would solve the same
- * problem only to round-off. Geometry is recomputed from the disks. */
+ * problem only to round-off. The throats are kept too: flips renumber
+ * none, so their order is also the history's (and the order of the sums
+ * in the assembly). Geometry is recomputed from the disks. */
 #include "h5util.h"
 #include "porenet_impl.h"
 
@@ -27,6 +29,18 @@ PetscErrorCode PnNetworkCheckpoint(PnNetwork net, hid_t g)
   PetscCall(PnH5WriteDataset(g, "cell_ptr", PN_H5T_PETSCINT, 1, dims, net->cell_ptr, "pore i: cell_grain[cell_ptr[i] .. cell_ptr[i+1])"));
   dims[0] = (hsize_t)net->ncorner;
   PetscCall(PnH5WriteDataset(g, "cell_grain", PN_H5T_PETSCINT, 1, dims, net->cell_grain, "grain index, ccw per pore"));
+  {
+    PetscInt *abpq;
+    PetscCall(PetscMalloc1(4 * net->nthroat + 1, &abpq));
+    for (PetscInt t = 0; t < net->nthroat; t++) {
+      const PnThroat *th = &net->throat[t];
+      abpq[4 * t] = th->a; abpq[4 * t + 1] = th->b; abpq[4 * t + 2] = th->p; abpq[4 * t + 3] = th->q;
+    }
+    dims[0] = (hsize_t)net->nthroat;
+    dims[1] = 4;
+    PetscCall(PnH5WriteDataset(g, "throats", PN_H5T_PETSCINT, 2, dims, abpq, "grains a, b (ccw around p), pores p, q (q < 0: box side -1 - q)"));
+    PetscCall(PetscFree(abpq));
+  }
   dims[0] = (hsize_t)net->npore;
   PetscCall(PnH5WriteDataset(g, "pressure", H5T_NATIVE_DOUBLE, 1, dims, net->pressure, "Pa"));
   PetscCall(PnH5WriteDataset(g, "volume_prev", H5T_NATIVE_DOUBLE, 1, dims, net->volume_prev, "m^3"));
@@ -94,7 +108,20 @@ PetscErrorCode PnNetworkSetUpFromCheckpoint(PnNetwork net, hid_t g)
   for (PetscInt c = 0; c < net->cell_ptr[net->npore]; c++)
     PetscCheck(net->cell_grain[c] >= 0 && net->cell_grain[c] < net->ngrain, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "checkpoint: a cell names grain %" PetscInt_FMT " of %" PetscInt_FMT,
                net->cell_grain[c], net->ngrain);
-  PetscCall(PnNetworkBuildThroats(net));
+  {
+    PetscInt *abpq;
+    PetscCall(PnH5DatasetSize(g, "throats", &n));
+    net->nthroat = (PetscInt)(n / 4);
+    PetscCall(PetscMalloc1(n + 1, &abpq));
+    PetscCall(PnH5ReadDataset(g, "throats", PN_H5T_PETSCINT, n, abpq));
+    PetscCall(PetscMalloc1(net->nthroat + 1, &net->throat));
+    for (PetscInt t = 0; t < net->nthroat; t++) net->throat[t] = (PnThroat){abpq[4 * t], abpq[4 * t + 1], abpq[4 * t + 2], abpq[4 * t + 3], -1};
+    PetscCall(PetscFree(abpq));
+    for (PetscInt t = 0; t < net->nthroat; t++)
+      PetscCheck(net->throat[t].a >= 0 && net->throat[t].a < net->ngrain && net->throat[t].b >= 0 && net->throat[t].b < net->ngrain && net->throat[t].q >= -PN_NSIDES,
+                 PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "checkpoint: throat %" PetscInt_FMT " names a grain or side that does not exist", t);
+  }
+  PetscCall(PnNetworkLinkThroats(net));
   PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE));
   PetscCall(PnNetworkAllocState(net));
 

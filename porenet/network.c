@@ -463,8 +463,16 @@ static PetscErrorCode check_in_box(PnNetwork net, const PnDisk *disks)
 PetscErrorCode PnNetworkFinishTopology(PnNetwork net, PetscBool keep_pc)
 {
   PetscFunctionBeginUser;
-  PetscCall(free_geometry(net));
-  PetscCall(alloc_geometry(net));
+  if (net->pore_area && net->geometry_size[0] == net->npore && net->geometry_size[1] == net->nthroat && net->geometry_size[2] == net->ncorner) {
+    /* flips change no count: the arrays serve as they are */
+    net->dswept_valid = net->split_valid = PETSC_FALSE;
+  } else {
+    PetscCall(free_geometry(net));
+    PetscCall(alloc_geometry(net));
+    net->geometry_size[0] = net->npore;
+    net->geometry_size[1] = net->nthroat;
+    net->geometry_size[2] = net->ncorner;
+  }
   PetscCall(PetscLogEventBegin(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
   PetscCall(PnNetworkComputeGeometry(net));
   PetscCall(PetscLogEventEnd(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
@@ -673,6 +681,71 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
   PetscFunctionReturn(0);
 }
 
+static PetscInt flip_root(PetscInt *parent, PetscInt i)
+{
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+/* After flips alone the pores keep their numbers, and the cells of each
+ * group of pores flipped with one another tile the same area before and
+ * after. A group of brine pores pools its previous volume (shared in
+ * proportion to the new volumes) and its brine (one pressure, the mean
+ * weighted by the previous volumes), so brine is conserved within each
+ * group, at O(flips) cost. A group with gas or a filling pore is left to
+ * the general carry, which decides the phases: handled = FALSE, nothing
+ * changed. */
+static PetscErrorCode carry_state_flips(PnNetwork net, PetscInt nflips, const PetscInt *pairs, PnUpdateInfo *info, PetscBool *handled)
+{
+  PetscInt *parent = net->cluster, *slot = net->sealed, *member, nmember = 0, nslot = 0;
+  double   *sum; /* per group: previous volume, previous volume x pressure, new volume */
+
+  PetscFunctionBeginUser;
+  *handled = PETSC_FALSE;
+  for (PetscInt k = 0; k < 2 * nflips; k++)
+    if (net->phase[pairs[k]] != PN_BRINE) PetscFunctionReturn(0);
+  for (PetscInt k = 0; k < 2 * nflips; k++) {
+    parent[pairs[k]] = pairs[k];
+    slot[pairs[k]]   = -1;
+  }
+  for (PetscInt f = 0; f < nflips; f++) {
+    const PetscInt a = flip_root(parent, pairs[2 * f]), b = flip_root(parent, pairs[2 * f + 1]);
+    if (a != b) parent[a] = b;
+  }
+  for (PetscInt k = 0; k < 2 * nflips; k++) parent[pairs[k]] = flip_root(parent, pairs[k]);
+  PetscCall(PetscMalloc2(2 * nflips + 1, &member, 6 * nflips + 3, &sum));
+  for (PetscInt k = 0; k < 2 * nflips; k++) {
+    const PetscInt x = pairs[k], r = parent[x];
+    double        *g;
+    if (r < 0) continue; /* counted already */
+    if (slot[r] < 0) {
+      slot[r] = nslot++;
+      PetscCall(PetscArrayzero(&sum[3 * slot[r]], 3));
+    }
+    g = &sum[3 * slot[r]];
+    g[0] += net->volume_prev[x];
+    g[1] += net->volume_prev[x] * net->pressure[x];
+    g[2] += net->pore_volume[x];
+    member[nmember++] = x;
+    slot[x]           = slot[r]; /* a member's group, kept once it is marked */
+    parent[x]         = -1;
+  }
+  if (!net->pore_origin) PetscCall(PetscMalloc1(net->npore + 1, &net->pore_origin));
+  for (PetscInt i = 0; i < net->npore; i++) net->pore_origin[i] = i;
+  for (PetscInt m = 0; m < nmember; m++) {
+    const PetscInt x = member[m];
+    const double  *g = &sum[3 * slot[x]];
+    net->pressure[x]    = g[0] > 0 ? g[1] / g[0] : net->pressure[x];
+    net->volume_prev[x] = g[0] * net->pore_volume[x] / g[2];
+    net->pore_origin[x] = -1;
+  }
+  info->pores_kept = net->npore - nmember;
+  info->pores_new = info->pores_gone = nmember;
+  PetscCall(PetscFree2(member, sum));
+  *handled = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo *info)
 {
   PnUpdateInfo dummy;
@@ -701,20 +774,23 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
   } else {
     /* Flips first (local, O(n)); retriangulate only if they cannot repair
      * the cells. The previous cells are kept to carry state across. */
-    PetscInt  old_npore = net->npore, *old_ptr, *old_grain;
+    PetscInt  old_npore = net->npore, *old_ptr, *old_grain, *pairs = NULL;
     double   *old_p = net->pressure, *old_v = net->volume_prev;
-    PetscBool repaired;
+    PetscBool repaired, carried = PETSC_FALSE;
     PetscCall(PetscMalloc2(old_npore + 1, &old_ptr, net->ncorner + 1, &old_grain));
     PetscCall(PetscArraycpy(old_ptr, net->cell_ptr, old_npore + 1));
     PetscCall(PetscArraycpy(old_grain, net->cell_grain, net->ncorner));
     PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
-    PetscCall(PnNetworkRepairByFlips(net, &repaired, &info->flips));
+    PetscCall(PnNetworkRepairByFlips(net, &repaired, &info->flips, &pairs));
     PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
     info->retriangulated = repaired ? PETSC_FALSE : PETSC_TRUE;
     PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " flips%s\n", info->flips, repaired ? "" : ", then retriangulated"));
-    if (repaired) PetscCall(PnNetworkFinishTopology(net, PETSC_TRUE));
-    else PetscCall(build_topology(net));
-    PetscCall(carry_state(net, old_npore, old_ptr, old_grain, old_p, old_v, info));
+    if (repaired) {
+      PetscCall(PnNetworkFinishTopology(net, PETSC_TRUE));
+      PetscCall(carry_state_flips(net, info->flips, pairs, info, &carried));
+    } else PetscCall(build_topology(net));
+    if (!carried) PetscCall(carry_state(net, old_npore, old_ptr, old_grain, old_p, old_v, info));
+    PetscCall(PetscFree(pairs));
     PetscCall(PetscFree2(old_ptr, old_grain));
   }
   PetscFunctionReturn(0);

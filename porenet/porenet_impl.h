@@ -64,6 +64,7 @@ struct _p_PnNetwork {
   PetscInt *hull_in; /* scratch, per grain: the hull throat ending there */
   double   *exterior_area; /* scratch, per throat: outer region polygon and sectors */
   double  r_mean;
+  PetscInt geometry_size[3]; /* pores, throats, corners the geometry arrays were allocated for */
 
   /* state */
   PnPhase  *phase;        /* per pore; gas pores hold gas_pressure and take no brine */
@@ -109,10 +110,11 @@ extern PetscLogEvent PN_EVENT_TRIANGULATE, PN_EVENT_UPDATE, PN_EVENT_GEOMETRY, P
 PetscErrorCode PnTriangulate(PetscInt n, const PnDisk *d, PetscInt *npore, PetscInt **cell_ptr, PetscInt **cell_grain);
 /* topology.c */
 PetscErrorCode PnNetworkBuildThroats(PnNetwork net);
+PetscErrorCode PnNetworkLinkThroats(PnNetwork net);
 PetscErrorCode PnNetworkFreeTopology(PnNetwork net);
 PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst);
 PetscErrorCode PnNetworkPowerTestThroat(PnNetwork net, PetscInt t, double *violation);
-PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscInt *nflips);
+PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscInt *nflips, PetscInt **flipped_pairs);
 /* network.c: the stages of PnNetworkSetUp, shared with the checkpoint's
  * set-up: inputs checked (box, mean radius, thickness); geometry arrays,
  * geometry and matrix pattern of the present cells; per-pore state of a

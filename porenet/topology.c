@@ -173,26 +173,99 @@ PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
   PetscFunctionReturn(0);
 }
 
-/* Lawson flips for the local power test, in passes: each pass flips every
- * violating throat between two triangles whose cells no other flip of the
- * pass touches, then rebuilds the throats (O(n)). A violation on a polygon
- * cell, an unflippable (non-convex) pair, or a cell still inverted when no
- * flip is left ends the repair unfinished, and the caller retriangulates
- * from scratch. */
-PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscInt *nflips)
+/* A throat's corner in cell p: the corner whose edge runs a -> b. */
+static PetscInt corner_of_edge(const PnNetwork net, PetscInt p, PetscInt a, PetscInt b)
+{
+  const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
+  for (PetscInt k = 0; k < m; k++)
+    if (net->cell_grain[s + k] == a && net->cell_grain[s + (k + 1) % m] == b) return s + k;
+  return -1;
+}
+
+/* Throats given as they were (a checkpoint's): the corners' links and the
+ * bonds follow from the cells. */
+PetscErrorCode PnNetworkLinkThroats(PnNetwork net)
+{
+  PetscFunctionBeginUser;
+  net->ncorner = net->cell_ptr[net->npore];
+  PetscCall(PetscMalloc1(net->ncorner + 1, &net->corner_throat_next));
+  for (PetscInt c = 0; c < net->ncorner; c++) net->corner_throat_next[c] = -1;
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    PnThroat *th = &net->throat[t];
+    PetscInt  c  = th->p >= 0 && th->p < net->npore ? corner_of_edge(net, th->p, th->a, th->b) : -1;
+    PetscInt  d  = th->q >= 0 ? (th->q < net->npore ? corner_of_edge(net, th->q, th->b, th->a) : -1) : 0;
+    PetscCheck(c >= 0 && d >= 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "throat %" PetscInt_FMT " (grains %" PetscInt_FMT "-%" PetscInt_FMT ") is no edge of its cells", t, th->a,
+               th->b);
+    net->corner_throat_next[c] = t;
+    if (th->q >= 0) net->corner_throat_next[d] = t;
+    th->bond = find_bond(net, th->a, th->b);
+  }
+  for (PetscInt c = 0; c < net->ncorner; c++) PetscCheck(net->corner_throat_next[c] >= 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "a cell edge has no throat");
+  PetscFunctionReturn(0);
+}
+
+/* Flipping the throat t between P = (a, b, c) and Q = (b, a, d) gives
+ * P = (a, d, c) and Q = (d, b, c). The pores keep their numbers and the
+ * throats theirs: t joins P and Q across d -> c, the throat of b -> c
+ * moves from P to Q and that of a -> d from Q to P. Only the two cells'
+ * corners and three throats change, so a flip costs O(1). Appends the five
+ * throats of the two cells to touched_throats. */
+static void flip_throat(PnNetwork net, PetscInt t, PetscInt c, PetscInt d, PetscInt *touched_throats, PetscInt *ntouched)
+{
+  PnThroat      *th = &net->throat[t];
+  const PetscInt a = th->a, b = th->b, P = th->p, Q = th->q;
+  const PetscInt sP = net->cell_ptr[P], sQ = net->cell_ptr[Q];
+  const PetscInt kP = corner_of_edge(net, P, a, b) - sP, kQ = corner_of_edge(net, Q, b, a) - sQ;
+  const PetscInt t_bc = net->corner_throat_next[sP + (kP + 1) % 3], t_ca = net->corner_throat_next[sP + (kP + 2) % 3];
+  const PetscInt t_ad = net->corner_throat_next[sQ + (kQ + 1) % 3], t_db = net->corner_throat_next[sQ + (kQ + 2) % 3];
+  PetscInt      *cP = &net->cell_grain[sP], *cQ = &net->cell_grain[sQ], *lP = &net->corner_throat_next[sP], *lQ = &net->corner_throat_next[sQ];
+  PnThroat      *bc = &net->throat[t_bc], *ad = &net->throat[t_ad];
+
+  cP[0] = a; cP[1] = d; cP[2] = c;
+  lP[0] = t_ad; lP[1] = t; lP[2] = t_ca;
+  cQ[0] = d; cQ[1] = b; cQ[2] = c;
+  lQ[0] = t_db; lQ[1] = t_bc; lQ[2] = t;
+  *th = (PnThroat){d, c, P, Q, find_bond(net, d, c)};
+  if (bc->p == P) bc->p = Q;
+  else bc->q = Q;
+  if (ad->p == Q) ad->p = P;
+  else ad->q = P;
+  touched_throats[(*ntouched)++] = t;
+  touched_throats[(*ntouched)++] = t_bc;
+  touched_throats[(*ntouched)++] = t_ca;
+  touched_throats[(*ntouched)++] = t_ad;
+  touched_throats[(*ntouched)++] = t_db;
+}
+
+/* Lawson flips for the local power test, in passes: the first pass tests
+ * every throat, each later one the throats of the cells the pass before
+ * flipped. A pass flips every violating throat between two triangles whose
+ * cells no other flip of the pass touches. A violation on a polygon cell,
+ * an unflippable (non-convex) pair, or a cell still inverted when no flip
+ * is left ends the repair unfinished, and the caller retriangulates from
+ * scratch. flipped_pairs (2 per flip, the caller frees it) names the two
+ * pores of each flip. */
+PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscInt *nflips, PetscInt **flipped_pairs)
 {
   const double r2 = net->r_mean * net->r_mean, tol = net->update_tol * r2;
-  PetscBool   *touched;
+  PetscBool   *touched, *queued;
+  PetscInt    *list, *next, nlist = net->nthroat, *pairs = NULL, npairs_max = 0;
   const int    max_passes = 32;
 
   PetscFunctionBeginUser;
   *repaired = PETSC_FALSE;
   *nflips   = 0;
-  PetscCall(PetscMalloc1(net->npore + 1, &touched));
+  /* a pass touches at most every throat once; five per flip are queued,
+   * deduplicated below */
+  PetscCall(PetscMalloc2(net->npore + 1, &touched, net->nthroat + 1, &queued));
+  PetscCall(PetscMalloc2(net->nthroat + 1, &list, 5 * net->npore + 5, &next));
+  PetscCall(PetscArrayzero(touched, net->npore));
+  PetscCall(PetscArrayzero(queued, net->nthroat));
+  for (PetscInt t = 0; t < net->nthroat; t++) list[t] = t;
   for (int pass = 0; pass < max_passes; pass++) {
-    PetscInt flips = 0, blocked = 0;
-    PetscCall(PetscArrayzero(touched, net->npore));
-    for (PetscInt t = 0; t < net->nthroat && !blocked; t++) {
+    PetscInt flips = 0, blocked = 0, nnext = 0;
+    for (PetscInt i = 0; i < nlist && !blocked; i++) {
+      const PetscInt  t  = list[i];
       const PnThroat *th = &net->throat[t];
       PetscInt       *P, *Q, c = -1, d = -1;
       if (th->q < 0 || touched[th->p] || touched[th->q]) continue; /* next pass */
@@ -217,9 +290,18 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
         blocked++;
         continue;
       }
-      P[0] = th->a; P[1] = d; P[2] = c;
-      Q[0] = d; Q[1] = th->b; Q[2] = c;
       touched[th->p] = touched[th->q] = PETSC_TRUE;
+      if (2 * (*nflips + flips) + 2 > npairs_max) {
+        PetscInt *grown;
+        npairs_max = 2 * npairs_max + 64;
+        PetscCall(PetscMalloc1(npairs_max, &grown));
+        if (pairs) PetscCall(PetscArraycpy(grown, pairs, 2 * (*nflips + flips)));
+        PetscCall(PetscFree(pairs));
+        pairs = grown;
+      }
+      pairs[2 * (*nflips + flips)]     = th->p;
+      pairs[2 * (*nflips + flips) + 1] = th->q;
+      flip_throat(net, t, c, d, next, &nnext);
       flips++;
     }
     if (blocked) break;
@@ -229,10 +311,20 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
       break;
     }
     *nflips += flips;
-    PetscCall(PetscFree(net->throat));
-    PetscCall(PetscFree(net->corner_throat_next));
-    PetscCall(PnNetworkBuildThroats(net));
+    nlist = 0;
+    for (PetscInt i = 0; i < nnext; i++) {
+      const PnThroat *th = &net->throat[next[i]];
+      touched[th->p] = PETSC_FALSE;
+      if (th->q >= 0) touched[th->q] = PETSC_FALSE;
+      if (!queued[next[i]]) {
+        queued[next[i]] = PETSC_TRUE;
+        list[nlist++]   = next[i];
+      }
+    }
+    for (PetscInt i = 0; i < nlist; i++) queued[list[i]] = PETSC_FALSE;
   }
-  PetscCall(PetscFree(touched));
+  PetscCall(PetscFree2(touched, queued));
+  PetscCall(PetscFree2(list, next));
+  *flipped_pairs = pairs;
   PetscFunctionReturn(0);
 }

@@ -207,6 +207,22 @@ static void extrapolated_guess_saves_iterations(void **state)
   OK(PnPackFree(&pack));
 }
 
+/* An interior throat is the same whichever of its pores it is seen from:
+ * see it from the lower-numbered one. */
+static void canonical_throats(PnThroat *t, PetscInt n)
+{
+  for (PetscInt i = 0; i < n; i++)
+    if (t[i].q >= 0 && t[i].q < t[i].p) t[i] = (PnThroat){t[i].b, t[i].a, t[i].q, t[i].p, t[i].bond};
+}
+
+static int compare_throats(const void *pa, const void *pb)
+{
+  const PnThroat *a = pa, *b = pb;
+  if (a->a != b->a) return a->a < b->a ? -1 : 1;
+  if (a->b != b->b) return a->b < b->b ? -1 : 1;
+  return (a->p > b->p) - (a->p < b->p);
+}
+
 /* Moderate motion is repaired by flips alone. With the tolerance at
  * round-off the flipped cells must be those of a triangulation from scratch
  * (inside; at the hull the old boundary is kept, so there they may
@@ -228,10 +244,24 @@ static void flips_repair_moderate_motion(void **state)
   OK(PnNetworkSetUp(net));
   OK(PnNetworkSolveTransient(net, 1e-6));
   jitter(&pack, 3e-6, 4, moved);
-  OK(PnNetworkUpdate(net, moved, &info));
-  print_message("update after 0.04 r jitter: %d flips, retriangulated %d, kept %d, new %d\n", (int)info.flips, (int)info.retriangulated,
-                (int)info.pores_kept, (int)info.pores_new);
-  assert_true(info.rebuilt && info.flips > 0 && !info.retriangulated);
+  {
+    /* the flipped pores share their previous volume and their brine: both
+     * totals are kept to round-off */
+    double v0 = 0, m0 = 0, v1 = 0, m1 = 0;
+    for (PetscInt i = 0; i < net->npore; i++) {
+      v0 += net->volume_prev[i];
+      m0 += net->volume_prev[i] * net->pressure[i];
+    }
+    OK(PnNetworkUpdate(net, moved, &info));
+    for (PetscInt i = 0; i < net->npore; i++) {
+      v1 += net->volume_prev[i];
+      m1 += net->volume_prev[i] * net->pressure[i];
+    }
+    print_message("update after 0.04 r jitter: %d flips, retriangulated %d, kept %d, new %d; previous volume %.3g -> %.3g, x pressure %.3g -> %.3g\n",
+                  (int)info.flips, (int)info.retriangulated, (int)info.pores_kept, (int)info.pores_new, v0, v1, m0, m1);
+    assert_true(info.rebuilt && info.flips > 0 && !info.retriangulated);
+    assert_true(PetscAbsReal(v1 - v0) <= 1e-13 * v0 && PetscAbsReal(m1 - m0) <= 1e-13 * PetscAbsReal(m0));
+  }
   OK(PnNetworkPowerTest(net, &worst));
   assert_true(worst <= net->update_tol);
   {
@@ -260,6 +290,31 @@ static void flips_repair_moderate_motion(void **state)
     print_message("flipped vs fresh: %d of %d interior cells differ; pores %d vs %d\n", (int)misses, (int)interior, (int)net->npore, (int)fresh->npore);
     assert_int_equal(misses, 0);
     OK(PnNetworkDestroy(&fresh));
+  }
+  {
+    /* the throats the flips patched in place are those the cells give when
+     * built from scratch (as sets), each an edge of its cells with the
+     * corners linked to it */
+    PetscInt  nt = net->nthroat, *link;
+    PnThroat *patched, *built;
+    OK(PetscMalloc3(nt, &patched, nt, &built, net->ncorner, &link));
+    OK(PetscArraycpy(patched, net->throat, nt));
+    OK(PetscArraycpy(link, net->corner_throat_next, net->ncorner));
+    OK(PetscFree(net->corner_throat_next));
+    OK(PnNetworkLinkThroats(net));
+    for (PetscInt c = 0; c < net->ncorner; c++) assert_int_equal(link[c], net->corner_throat_next[c]);
+    OK(PetscFree(net->corner_throat_next));
+    OK(PetscFree(net->throat));
+    OK(PnNetworkBuildThroats(net));
+    assert_int_equal(net->nthroat, nt);
+    OK(PetscArraycpy(built, net->throat, nt));
+    canonical_throats(patched, nt);
+    canonical_throats(built, nt);
+    qsort(patched, (size_t)nt, sizeof(*patched), compare_throats);
+    qsort(built, (size_t)nt, sizeof(*built), compare_throats);
+    for (PetscInt t = 0; t < nt; t++) assert_memory_equal(&patched[t], &built[t], sizeof(PnThroat));
+    OK(PetscFree3(patched, built, link));
+    OK(PnNetworkFinishTopology(net, PETSC_TRUE)); /* geometry for the rebuilt throats */
   }
   /* the preconditioner of the matrix before the flips serves the new one,
    * and the answer still meets the solver tolerance on the new system */
