@@ -87,7 +87,8 @@ struct _p_PnNetwork {
   double    pc_dt; /* time step of the matrix the preconditioner was built from (0: steady) */
   PetscBool true_residual_check; /* a direct solve (preonly) has none to make */
   KSP       ksp;
-  PetscInt *diag_pos, *throat_pos; /* throat_pos: 2 per interior throat */
+  PetscInt *diag_pos, *throat_pos; /* throat_pos: 2 per throat */
+  PetscInt  throat_pos_size;
   PetscInt  pc_reuse_max, pc_age, pc_iterations_ref;
   PetscInt  last_iterations;
   double    last_rnorm;

@@ -58,14 +58,11 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     if (m != n) keep_pc = PETSC_FALSE;
   }
   if (keep_pc) {
-    /* the pressure history too belongs to the same pores */
-    Mat P  = net->P;
-    Vec dp = net->dp_last;
-    PetscCall(PetscObjectReference((PetscObject)P));
-    PetscCall(PetscObjectReference((PetscObject)dp));
-    PetscCall(PnNetworkFreeSolver(net));
-    net->P       = P;
-    net->dp_last = dp;
+    /* The same pores: the preconditioner, the vectors, the pressure
+     * history and the per-pore scratch all still fit; only the matrix's
+     * pattern is new. */
+    PetscCall(MatDestroy(&net->A));
+    if (net->throat_pos_size != 2 * net->nthroat) PetscCall(PetscFree(net->throat_pos));
   } else {
     PetscCall(PnNetworkFreeSolver(net));
     /* another number of pores: the KSP must forget the old operator.
@@ -93,10 +90,15 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
   }
   PetscCall(PetscMalloc1(n + 1, &ia));
   PetscCall(PetscMalloc1(n + start[n], &ja));
-  PetscCall(PetscMalloc1(n, &net->diag_pos));
-  PetscCall(PetscMalloc1(2 * net->nthroat, &net->throat_pos));
-  PetscCall(PetscMalloc1(n, &net->cluster));
-  PetscCall(PetscMalloc1(n, &net->sealed));
+  if (!net->diag_pos) {
+    PetscCall(PetscMalloc1(n, &net->diag_pos));
+    PetscCall(PetscMalloc1(n, &net->cluster));
+    PetscCall(PetscMalloc1(n, &net->sealed));
+  }
+  if (!net->throat_pos) {
+    PetscCall(PetscMalloc1(2 * net->nthroat, &net->throat_pos));
+    net->throat_pos_size = 2 * net->nthroat;
+  }
   for (PetscInt t = 0; t < 2 * net->nthroat; t++) net->throat_pos[t] = -1;
   ia[0] = 0;
   for (PetscInt i = 0; i < n; i++) {
@@ -135,9 +137,11 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     PetscCall(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ai, &aj, &done));
   }
   net->nnz = nnz;
-  PetscCall(MatCreateVecs(net->A, &net->x, &net->rhs));
-  PetscCall(VecDuplicate(net->x, &net->r));
-  PetscCall(VecDuplicate(net->x, &net->guess));
+  if (!net->x) {
+    PetscCall(MatCreateVecs(net->A, &net->x, &net->rhs));
+    PetscCall(VecDuplicate(net->x, &net->r));
+    PetscCall(VecDuplicate(net->x, &net->guess));
+  }
   if (!net->dp_last) {
     PetscCall(VecDuplicate(net->x, &net->dp_last));
     net->dp_last_dt = 0;
