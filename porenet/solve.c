@@ -428,6 +428,19 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   PetscFunctionReturn(0);
 }
 
+/* Brine flow into the network through each held side, in one pass. */
+static void boundary_inflows(PnNetwork net, double q[PN_NSIDES])
+{
+  for (int s = 0; s < PN_NSIDES; s++) q[s] = 0;
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    PnSide          side;
+    if (th->q >= 0) continue;
+    side = (PnSide)(-1 - th->q);
+    if (net->bc_type[side] == PN_BC_PRESSURE) q[side] += PnFlowConductance(net, t) * (net->bc_pressure[side] - net->pressure[th->p]);
+  }
+}
+
 PetscErrorCode PnNetworkSolveSteady(PnNetwork net)
 {
   PetscFunctionBeginUser;
@@ -442,10 +455,10 @@ PetscErrorCode PnNetworkSolveTransient(PnNetwork net, double dt)
   PetscCheck(net->setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "call PnNetworkSetUp() before solving");
   PetscCheck(dt > 0 && PetscIsNormalReal(dt), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "time step %g must be positive and finite", dt);
   PetscCall(solve(net, dt));
-  for (int s = 0; s < PN_NSIDES; s++) {
-    double q;
-    PetscCall(PnNetworkGetBoundaryInflow(net, (PnSide)s, &q));
-    net->brine_outflow -= q * dt;
+  {
+    double q[PN_NSIDES];
+    boundary_inflows(net, q);
+    for (int s = 0; s < PN_NSIDES; s++) net->brine_outflow -= q[s] * dt;
   }
   PetscCall(PnNetworkAdvanceFilling(net, dt));
   PetscFunctionReturn(0);
@@ -453,13 +466,12 @@ PetscErrorCode PnNetworkSolveTransient(PnNetwork net, double dt)
 
 PetscErrorCode PnNetworkGetBoundaryInflow(PnNetwork net, PnSide side, double *inflow)
 {
-  double q = 0;
+  double q[PN_NSIDES];
 
   PetscFunctionBeginUser;
-  if (net->bc_type[side] == PN_BC_PRESSURE)
-    for (PetscInt t = 0; t < net->nthroat; t++)
-      if (net->throat[t].q == -1 - (PetscInt)side) q += PnFlowConductance(net, t) * (net->bc_pressure[side] - net->pressure[net->throat[t].p]);
-  *inflow = q;
+  PetscCheck(side >= 0 && side < PN_NSIDES, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "no box side %d", (int)side);
+  boundary_inflows(net, q);
+  *inflow = q[side];
   PetscFunctionReturn(0);
 }
 
