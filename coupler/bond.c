@@ -39,8 +39,15 @@ static double pair_uniform(PetscInt i, PetscInt j)
   return (double)(z >> 11) / 9007199254740992.0;
 }
 
-PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double fraction, double lambda, double h, PetscInt *ncontact,
-                                 PetscInt *nbond, DpBond **bonds)
+/* Weibull of modulus m and mean 1 at the quantile u: the scale is
+ * 1 / Gamma(1 + 1/m). */
+static double weibull_unit_mean(double m, double u)
+{
+  return pow(-log1p(-u), 1 / m) / tgamma(1 + 1 / m);
+}
+
+PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double fraction, double lambda, double h, double weibull_m,
+                                 PetscInt *ncontact, PetscInt *nbond, DpBond **bonds)
 {
   double   lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {PETSC_MIN_REAL, PETSC_MIN_REAL}, rmax = 0, cell;
   PetscInt nx, ny, *head, *next, cap = 4 * n + 16, nb = 0, nc = 0;
@@ -86,7 +93,9 @@ PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, 
           }
           {
             const double R = lambda * PetscMin(r[i], r[j]);
-            b[nb++]        = (DpBond){.a = (int)i, .b = (int)j, .L0 = L, .area = 2 * R * h, .inertia = h * pow(2 * R, 3) / 12, .radius = R};
+            /* the pair the other way round: a hash independent of the fraction's */
+            const double strength = weibull_m > 0 ? weibull_unit_mean(weibull_m, pair_uniform(j, i)) : 1;
+            b[nb++] = (DpBond){.a = (int)i, .b = (int)j, .L0 = L, .area = 2 * R * h, .inertia = h * pow(2 * R, 3) / 12, .radius = R, .strength = strength};
           }
         }
   }

@@ -33,6 +33,7 @@ typedef struct {
   double radius;  /* half width R of the cross-section (m) */
   double fs;     /* shear force carried, along t = z x n, n from a to b (N) */
   double moment; /* bending moment carried, resisting b's rotation relative to a (N m) */
+  double strength; /* its strengths over the mean ones, sigma_t and tau (1: all bonds alike) */
   int    broken;     /* never reset once set */
   int    broke_mode; /* 1 tension, 2 shear */
 } DpBond;
@@ -71,8 +72,10 @@ void DpBondUnpack(const double *buf, DpBond *b);
  * each pair kept with probability fraction (a hash of the pair, the same on
  * every rank and run), with rest length the present centre distance and
  * cross-section 2 lambda min(r) h; ncontact counts every such pair, bonded
- * or not. O(n) with a cell list. */
-PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double fraction, double lambda, double h, PetscInt *ncontact,
-                                 PetscInt *nbond, DpBond **bonds);
+ * or not. weibull_m > 0 draws each bond's strength factor from a Weibull
+ * distribution of that modulus and mean 1 (another hash of the pair), as
+ * cemented contacts vary; 0 makes every factor 1. O(n) with a cell list. */
+PetscErrorCode DpBondsAtContacts(PetscInt n, const double *xy, const double *r, double gap_tol, double fraction, double lambda, double h, double weibull_m,
+                                 PetscInt *ncontact, PetscInt *nbond, DpBond **bonds);
 
 #endif

@@ -4,7 +4,8 @@
  *                                     two contact points, spins included
  *   M   += kn I (w_b - w_a) dt        relative rotation
  * breaking when the largest tensile stress of the cross-section,
- * F_n / A + |M| R / I, reaches sigma_t, or |F_s| / A reaches tau. The
+ * F_n / A + |M| R / I, reaches sigma_t, or |F_s| / A reaches tau (each
+ * times the bond's own strength factor). The
  * incremental forms need no grain orientation, which LIGGGHTS does not
  * keep for spheres. */
 #include <math.h>
@@ -26,8 +27,8 @@ static void linear_brittle(const DpBondParams *par, DpBond *bond, const DpBondKi
   bond->fs += par->ks * bond->area * vt * dt;
   bond->moment += par->kn * bond->inertia * (k->wb - k->wa) * dt;
   fn = par->kn * bond->area * (L - bond->L0);
-  if (fn / bond->area + fabs(bond->moment) * bond->radius / bond->inertia >= par->sigma_t || fabs(bond->fs) >= par->tau * bond->area) {
-    bond->broke_mode = fabs(bond->fs) >= par->tau * bond->area ? 2 : 1;
+  if (fn / bond->area + fabs(bond->moment) * bond->radius / bond->inertia >= par->sigma_t * bond->strength || fabs(bond->fs) >= par->tau * bond->strength * bond->area) {
+    bond->broke_mode = fabs(bond->fs) >= par->tau * bond->strength * bond->area ? 2 : 1;
     bond->broken     = 1;
     bond->fs = bond->moment = 0;
     return;

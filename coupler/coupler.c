@@ -186,6 +186,8 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(PetscOptionsReal("-bond_tau", "Bond shear strength (Pa)", NULL, dp->bond_par.tau, &dp->bond_par.tau, NULL));
   PetscCall(PetscOptionsReal("-bond_lambda", "Bond radius / smaller grain radius", NULL, dp->bond_lambda, &dp->bond_lambda, NULL));
   PetscCall(PetscOptionsReal("-bond_fraction", "Fraction of the contacts bonded (chosen by a hash of the pair)", NULL, dp->bond_fraction, &dp->bond_fraction, NULL));
+  PetscCall(PetscOptionsReal("-bond_weibull_m", "Bond strengths vary from bond to bond: Weibull modulus of their factor of mean 1 (0: all bonds alike)", NULL, dp->bond_weibull_m,
+                             &dp->bond_weibull_m, NULL));
   PetscCall(PetscOptionsReal("-bond_gap", "Bond every pair closer than this surface gap (m); default 0.02 rmin", NULL, dp->bond_gap_tol, &dp->bond_gap_tol, NULL));
   PetscCall(PetscOptionsInt("-coupler_interval", "DEM steps per coupling interval", NULL, dp->interval, &dp->interval, NULL));
   PetscCall(PetscOptionsBool("-coupler_undrained_split",
@@ -207,6 +209,7 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   dp->rsmall = dp->layer_fraction > 0 ? PetscMin(1, dp->layer_scale) * dp->rmin : dp->rmin;
   dp->rlarge = dp->layer_fraction > 0 ? PetscMax(1, dp->layer_scale) * dp->rmax : dp->rmax;
   PetscCheck(dp->bond_fraction >= 0 && dp->bond_fraction <= 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-bond_fraction %g must be in [0, 1]", dp->bond_fraction);
+  PetscCheck(dp->bond_weibull_m >= 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-bond_weibull_m %g must be >= 0 (0: all bonds alike)", dp->bond_weibull_m);
   PetscCheck(dp->drained_tol > 0 && dp->drained_max_steps > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_drained_tol %g and -dem_drained_max_steps %" PetscInt_FMT " must be positive", dp->drained_tol, dp->drained_max_steps);
   PetscCheck(dp->damping >= 0 && dp->damping < 1, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_damping %g: need 0 <= alpha < 1", dp->damping);
   PetscCheck(dp->sigma_v > 0 && dp->sigma_h > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-dem_sigma_v %g -dem_sigma_h %g: stresses must be positive", dp->sigma_v,
@@ -738,7 +741,8 @@ PetscErrorCode DpCouplerPrepare(DpCoupler dp)
     const PetscBool bonded = dp->bond_par.sigma_t > 0 ? PETSC_TRUE : PETSC_FALSE;
     PetscInt        ncontact, nbond;
     DpBond         *bond;
-    PetscCall(DpBondsAtContacts(dp->ngrain, xy, dp->radius, dp->bond_gap_tol, bonded ? dp->bond_fraction : 0, dp->bond_lambda, dp->thickness, &ncontact, &nbond, &bond));
+    PetscCall(DpBondsAtContacts(dp->ngrain, xy, dp->radius, dp->bond_gap_tol, bonded ? dp->bond_fraction : 0, dp->bond_lambda, dp->thickness, dp->bond_weibull_m, &ncontact, &nbond,
+                                &bond));
     PetscCall(PetscFree(xy));
     PetscCheck(dp->ngrain < 50 || 2.0 * ncontact / dp->ngrain >= 2, dp->comm, PETSC_ERR_NOT_CONVERGED,
                "compaction ended after %" PetscInt_FMT " steps with %.2f contacts per grain: the walls met their stresses before the pack's interior felt them; give it more steps with -dem_prep_min_steps",

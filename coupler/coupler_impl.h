@@ -61,7 +61,7 @@ struct _p_DpCoupler {
   /* bonds */
   const DpBondLaw *bond_law;
   DpBondParams     bond_par;
-  double           bond_lambda, bond_gap_tol, bond_fraction;
+  double           bond_lambda, bond_gap_tol, bond_fraction, bond_weibull_m;
   PetscInt         nbond, nbroken;
   DpBond          *bond;
   char            *bond_auth;   /* this rank owned grain a of the bond last step */

@@ -7,6 +7,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 
 #include <cmocka.h>
 
@@ -18,7 +19,7 @@ static const DpBondParams par = {.kn = 1e11, .ks = 5e10, .sigma_t = 2e5, .tau = 
 static DpBond unit_bond(void)
 {
   const double R = 5e-4, h = 1e-3;
-  return (DpBond){.a = 0, .b = 1, .L0 = 1e-3, .area = 2 * R * h, .inertia = h * pow(2 * R, 3) / 12, .radius = R};
+  return (DpBond){.a = 0, .b = 1, .L0 = 1e-3, .area = 2 * R * h, .inertia = h * pow(2 * R, 3) / 12, .radius = R, .strength = 1};
 }
 
 /* Drive grain b (a at the origin) at velocity vb, the two spinning at wa
@@ -38,16 +39,64 @@ static int drive(const DpBondParams *p, DpBond *b, const double vb[2], double wa
   return -1;
 }
 
+/* Also with the bond's own strength factor, which scales the strength. */
 static void breaks_in_tension_at_strength(void **state)
 {
-  DpBond       b    = unit_bond();
-  const double v[2] = {1e-3, 0}, dt = 1e-7, step = par.kn * b.area * v[0] * dt;
-  DpBondLoad   last;
+  const double factor[] = {1, 0.5, 2};
   (void)state;
-  assert_true(drive(&par, &b, v, 0, 0, dt, &last) > 0);
-  assert_int_equal(b.broke_mode, 1);
-  print_message("tension: last intact force %.6g N, strength %.6g N (one step adds %.2g)\n", last.f[0], par.sigma_t * b.area, step);
-  assert_true(fabs(last.f[0] - par.sigma_t * b.area) <= step);
+  for (int k = 0; k < 3; k++) {
+    DpBond       b    = unit_bond();
+    const double v[2] = {1e-3, 0}, dt = 1e-7, step = par.kn * b.area * v[0] * dt;
+    DpBondLoad   last;
+    b.strength = factor[k];
+    assert_true(drive(&par, &b, v, 0, 0, dt, &last) > 0);
+    assert_int_equal(b.broke_mode, 1);
+    print_message("tension, strength factor %g: last intact force %.6g N, strength %.6g N (one step adds %.2g)\n", factor[k], last.f[0],
+                  factor[k] * par.sigma_t * b.area, step);
+    assert_true(fabs(last.f[0] - factor[k] * par.sigma_t * b.area) <= step);
+  }
+}
+
+/* Strength factors at the contacts of a touching triangular lattice: all 1
+ * without variation; with Weibull modulus m, the mean 1 and the variance
+ * Gamma(1 + 2/m) / Gamma(1 + 1/m)^2 - 1 within four standard errors of
+ * their sample estimates. */
+static void bond_strengths_weibull(void **state)
+{
+  const int    rows = 120, cols = 120, n = rows * cols;
+  const double r = 5e-4, m = 3, var_theory = tgamma(1 + 2 / m) / pow(tgamma(1 + 1 / m), 2) - 1;
+  double      *xy = malloc(2 * sizeof(double) * n), *rad = malloc(sizeof(double) * n);
+  for (int i = 0; i < rows; i++)
+    for (int j = 0; j < cols; j++) {
+      xy[2 * (i * cols + j)]     = 2 * r * (j + 0.5 * (i % 2));
+      xy[2 * (i * cols + j) + 1] = sqrt(3.0) * r * i;
+      rad[i * cols + j]          = r;
+    }
+  (void)state;
+  for (int vary = 0; vary < 2; vary++) {
+    PetscInt ncontact, nbond;
+    DpBond  *bond;
+    double   mean = 0, var = 0, m4 = 0;
+    assert_int_equal(DpBondsAtContacts(n, xy, rad, 1e-9, 1, 1, 1e-3, vary ? m : 0, &ncontact, &nbond, &bond), 0);
+    assert_true(nbond == ncontact && nbond > 2 * n);
+    for (PetscInt k = 0; k < nbond; k++) mean += bond[k].strength / nbond;
+    for (PetscInt k = 0; k < nbond; k++) {
+      var += pow(bond[k].strength - mean, 2) / nbond;
+      m4 += pow(bond[k].strength - mean, 4) / nbond;
+    }
+    if (!vary)
+      for (PetscInt k = 0; k < nbond; k++) assert_true(bond[k].strength == 1);
+    else {
+      const double se_mean = sqrt(var / nbond), se_var = sqrt((m4 - var * var) / nbond);
+      print_message("Weibull m = %g over %d bonds: mean %.4f (se %.1e), variance %.4f (theory %.4f, se %.1e)\n", m, (int)nbond, mean, se_mean, var, var_theory,
+                    se_var);
+      assert_true(fabs(mean - 1) <= 4 * se_mean);
+      assert_true(fabs(var - var_theory) <= 4 * se_var);
+    }
+    assert_int_equal(PetscFree(bond), 0);
+  }
+  free(xy);
+  free(rad);
 }
 
 /* Shear: b slides along t = (0, 1) without spin; bending is kept out of
@@ -103,13 +152,18 @@ static void analytical_solutions(void **state)
   assert_true(DpTerzaghiDegree(2) > 0.99 && DpTerzaghiDegree(2) < 1);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+  int failed;
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(breaks_in_tension_at_strength),
+    cmocka_unit_test(bond_strengths_weibull),
     cmocka_unit_test(breaks_in_shear_at_strength),
     cmocka_unit_test(breaks_in_bending_at_strength),
     cmocka_unit_test(analytical_solutions),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  if (PetscInitialize(&argc, &argv, NULL, NULL)) return 1;
+  failed = cmocka_run_group_tests(tests, NULL, NULL);
+  if (PetscFinalize()) return 1;
+  return failed;
 }
