@@ -129,6 +129,22 @@ static void keeps_identities(void **state)
   OK(PnPackFree(&pack));
 }
 
+/* Step s of a slow uniaxial compaction: heights scaled by 1 - 1e-5 s. */
+static void compacted(const PnPack *pack, PetscInt s, PnDisk *moved)
+{
+  const double squeeze = 1 - 1e-5 * s;
+  for (PetscInt i = 0; i < pack->n; i++) moved[i] = (PnDisk){pack->disk[i].x, pack->box[2] + (pack->disk[i].y - pack->box[2]) * squeeze, pack->disk[i].r};
+}
+
+/* A network on the pack drained at the top, set up. */
+static PnNetwork drained_top(const PnPack *pack)
+{
+  PnNetwork net = network_on(pack);
+  OK(PnNetworkSetBoundary(net, PN_SIDE_YMAX, PN_BC_PRESSURE, 0));
+  OK(PnNetworkSetUp(net));
+  return net;
+}
+
 /* Transient steps under slow compaction, with and without reusing the
  * preconditioner: the reused one's answer meets the solver tolerance. */
 static void preconditioner_reuse_within_tolerance(void **state)
@@ -143,14 +159,11 @@ static void preconditioner_reuse_within_tolerance(void **state)
   OK(PetscMalloc1(pack.n, &moved));
   for (int k = 0; k < 2; k++) {
     OK(PetscOptionsSetValue(NULL, "-porenet_pc_reuse", k ? "100" : "0"));
-    net[k] = network_on(&pack);
-    OK(PnNetworkSetBoundary(net[k], PN_SIDE_YMAX, PN_BC_PRESSURE, 0));
-    OK(PnNetworkSetUp(net[k]));
+    net[k] = drained_top(&pack);
   }
   OK(PetscOptionsClearValue(NULL, "-porenet_pc_reuse"));
   for (PetscInt s = 1; s <= steps; s++) {
-    const double squeeze = 1 - 1e-5 * s;
-    for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){pack.disk[i].x, pack.box[2] + (pack.disk[i].y - pack.box[2]) * squeeze, pack.disk[i].r};
+    compacted(&pack, s, moved);
     for (int k = 0; k < 2; k++) {
       OK(PnNetworkUpdate(net[k], moved, NULL));
       OK(PnNetworkSolveTransient(net[k], dt));
@@ -179,14 +192,9 @@ static void extrapolated_guess_saves_iterations(void **state)
   (void)state;
   OK(PnPackRandom(3000, 5e-5, 1e-4, 0.75, 23, 0.02, &pack));
   OK(PetscMalloc1(pack.n, &moved));
-  for (int k = 0; k < 2; k++) {
-    net[k] = network_on(&pack);
-    OK(PnNetworkSetBoundary(net[k], PN_SIDE_YMAX, PN_BC_PRESSURE, 0));
-    OK(PnNetworkSetUp(net[k]));
-  }
+  for (int k = 0; k < 2; k++) net[k] = drained_top(&pack);
   for (PetscInt s = 1; s <= steps; s++) {
-    const double squeeze = 1 - 1e-5 * s;
-    for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){pack.disk[i].x, pack.box[2] + (pack.disk[i].y - pack.box[2]) * squeeze, pack.disk[i].r};
+    compacted(&pack, s, moved);
     for (int k = 0; k < 2; k++) {
       PetscInt n;
       OK(PnNetworkUpdate(net[k], moved, NULL));
