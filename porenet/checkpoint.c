@@ -69,7 +69,7 @@ PetscErrorCode PnNetworkCheckpoint(PnNetwork net, hid_t g)
   /* Neither the preconditioner nor the last pressure change is saved: the
    * next solve of the running network builds a fresh preconditioner and
    * starts from the pressures, as the restored network's first does. */
-  net->pc_age     = net->pc_reuse_max;
+  net->pc_age     = PN_PC_STALE;
   net->dp_last_dt = 0;
   PetscFunctionReturn(0);
 }

@@ -45,7 +45,7 @@ PetscErrorCode PnNetworkCreate(PnNetwork *net)
   n->gas_amount           = -1;
   n->split_sweeps         = 4;
   PetscCall(PnEntryLawFind("young-laplace", &n->entry_law));
-  n->pc_reuse_max         = 10;
+  n->pc_reuse_max         = PETSC_DECIDE;
   n->true_residual_check  = PETSC_TRUE;
   PetscCall(PnConductanceModelFind("aperture", &n->model));
   PetscCall(KSPCreate(PETSC_COMM_SELF, &n->ksp));
@@ -151,7 +151,7 @@ PetscErrorCode PnNetworkSetBoundary(PnNetwork net, PnSide side, PnBCType type, d
              "boundary pressure on %s is not finite", PnSideNames[side]);
   net->bc_type[side]     = type;
   net->bc_pressure[side] = type == PN_BC_PRESSURE ? pressure : 0;
-  net->pc_age            = net->pc_reuse_max; /* a new operator: no reuse */
+  net->pc_age            = PN_PC_STALE; /* a new operator: no reuse */
   PetscFunctionReturn(0);
 }
 
@@ -223,7 +223,7 @@ PetscErrorCode PnNetworkSetBondStates(PnNetwork net, const PetscBool *intact)
 static PetscErrorCode apply_parameters(PnNetwork net)
 {
   PetscFunctionBeginUser;
-  net->pc_age = net->pc_reuse_max;
+  net->pc_age = PN_PC_STALE;
   if (!net->setup) PetscFunctionReturn(0);
   if (net->cpar.thickness != net->h)
     for (PetscInt i = 0; i < net->npore; i++) {
@@ -344,10 +344,12 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
                              &net->outer_regions, NULL));
   PetscCall(PetscOptionsReal("-porenet_hull_max_gap", "Peel hull cells whose hull throat is wider than this many mean diameters", NULL,
                              net->hull_max_gap, &net->hull_max_gap, NULL));
-  PetscCall(PetscOptionsInt("-porenet_pc_reuse", "Reuse the preconditioner for up to this many solves while the topology is unchanged", NULL,
+  PetscCall(PetscOptionsInt("-porenet_pc_reuse", "Reuse the preconditioner for at most this many solves (rebuilt sooner when reuse stops paying, and when the pores are renumbered); -1: a factorisation until it stops paying, others 10", NULL,
                             net->pc_reuse_max, &net->pc_reuse_max, NULL));
   PetscOptionsEnd();
   PetscCheck(net->hull_max_gap > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_hull_max_gap must be positive");
+  PetscCheck(net->pc_reuse_max >= 0 || net->pc_reuse_max == PETSC_DECIDE, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_pc_reuse %" PetscInt_FMT " must be >= 0, or -1 to decide",
+             net->pc_reuse_max);
   PetscCheck(net->update_tol >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_update_tol must be >= 0");
   PetscCheck(net->cpar.min_gap >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_min_gap must be >= 0");
   PetscCall(apply_parameters(net));

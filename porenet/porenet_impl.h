@@ -89,12 +89,26 @@ struct _p_PnNetwork {
   KSP       ksp;
   PetscInt *diag_pos, *throat_pos; /* throat_pos: 2 per throat */
   PetscInt  throat_pos_size;
-  PetscInt  pc_reuse_max, pc_age, pc_iterations_ref;
+  PetscInt  pc_reuse_max, pc_age, pc_iterations_ref; /* pc_reuse_max: -porenet_pc_reuse, PETSC_DECIDE by default */
+  PetscLogDouble pc_setup_flops, pc_solve_flops, pc_excess_flops; /* the reuse rule's costs (solve.c) */
   PetscInt  last_iterations;
   double    last_rnorm;
   PetscInt  nnz;
   PetscInt *cluster, *sealed; /* scratch, npore */
 };
+
+/* pc_age at or beyond any limit: the next solve builds a fresh preconditioner. */
+#define PN_PC_STALE (PETSC_MAX_INT / 2)
+
+/* How many solves a preconditioner may serve. By default a factorisation
+ * (its set-up counted in flops) serves until it stops paying (solve.c),
+ * and one whose set-up is not counted (hypre's) at most 10: measured on
+ * the 2e5-pore benchmark, 100 cost BoomerAMG 40 % more than 10. */
+static inline PetscInt PnPreconditionerReuseLimit(const PnNetwork net)
+{
+  if (net->pc_reuse_max != PETSC_DECIDE) return net->pc_reuse_max;
+  return net->pc_setup_flops > 0 ? PN_PC_STALE - 1 : 10;
+}
 
 /* The conductance the brine sees: none across the gas/brine membrane. */
 static inline double PnFlowConductance(const PnNetwork net, PetscInt t)

@@ -51,7 +51,7 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
   PetscInt      *start;
 
   PetscFunctionBeginUser;
-  keep_pc = keep_pc && net->P && net->pc_age < net->pc_reuse_max ? PETSC_TRUE : PETSC_FALSE;
+  keep_pc = keep_pc && net->P && net->pc_age < PnPreconditionerReuseLimit(net) ? PETSC_TRUE : PETSC_FALSE;
   if (keep_pc) {
     PetscInt m;
     PetscCall(MatGetSize(net->P, &m, NULL));
@@ -151,7 +151,7 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
   PetscCall(PetscFree(ent));
   PetscCall(PetscFree(start));
   PetscCall(PetscFree(count));
-  if (!keep_pc) net->pc_age = PETSC_MAX_INT / 2; /* force a fresh preconditioner */
+  if (!keep_pc) net->pc_age = PN_PC_STALE;
   PetscFunctionReturn(0);
 }
 
@@ -338,6 +338,7 @@ static PetscBool preconditioner_fits_dt(PnNetwork net, double dt)
 static PetscErrorCode solve(PnNetwork net, double dt)
 {
   PetscInt           nsealed = 0, its;
+  PetscLogDouble     flops_setup = 0, flops_solve = 0;
   KSPConvergedReason reason;
   PetscBool          fresh;
   PetscScalar       *x;
@@ -350,7 +351,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   if (nsealed) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " pores sealed from every fixed-pressure side keep their pressure\n", nsealed));
   PetscCall(PetscLogEventBegin(PN_EVENT_SOLVE, 0, 0, 0, 0));
   PetscCall(initial_guess(net, dt));
-  fresh = net->pc_age >= net->pc_reuse_max || !preconditioner_fits_dt(net, dt) ? PETSC_TRUE : PETSC_FALSE;
+  fresh = net->pc_age >= PnPreconditionerReuseLimit(net) || !preconditioner_fits_dt(net, dt) ? PETSC_TRUE : PETSC_FALSE;
   for (;;) {
     if (fresh) {
       /* the preconditioner is built from the matrix being solved */
@@ -360,6 +361,10 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     }
     PetscCall(KSPSetOperators(net->ksp, net->A, net->P));
     PetscCall(KSPSetReusePreconditioner(net->ksp, fresh ? PETSC_FALSE : PETSC_TRUE));
+    PetscCall(PetscGetFlops(&flops_setup));
+    PetscCall(KSPSetUp(net->ksp)); /* a fresh preconditioner is built here */
+    PetscCall(PetscGetFlops(&flops_solve));
+    flops_setup = flops_solve - flops_setup;
     PetscCall(VecCopy(net->guess, net->x));
     PetscCall(KSPSolve(net->ksp, net->rhs, net->x));
     PetscCall(KSPGetConvergedReason(net->ksp, &reason));
@@ -395,17 +400,40 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     break;
   }
   PetscCall(KSPGetResidualNorm(net->ksp, &net->last_rnorm));
+  {
+    PetscLogDouble now;
+    PetscCall(PetscGetFlops(&now));
+    flops_solve = now - flops_solve;
+  }
   PetscCall(PetscLogEventEnd(PN_EVENT_SOLVE, 0, 0, 0, 0));
   PetscCheck(reason > 0, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
              "pressure solve (%" PetscInt_FMT " pores) did not converge: %s after %" PetscInt_FMT " iterations, residual norm %g; "
              "try other -ksp_type/-pc_type or check for NaN in the input",
              net->npore, KSPConvergedReasons[reason], its, (double)net->last_rnorm);
   net->last_iterations = its;
+  /* When reuse stops paying. A preconditioner whose set-up PETSc counts
+   * in flops (a factorisation) is rebuilt once the solves since it was
+   * built have cost more than their first did, in all, by its set-up's
+   * flops: at most twice the cost of the best schedule (the ski-rental
+   * rule), with no clock, so a run repeats exactly. Counted flops put a
+   * 2e5-pore CHOLMOD factor at 20 solves, a 2e6-pore one at about 60.
+   * One that is not counted (hypre's) is rebuilt when the iterations
+   * exceed twice their first count plus four. */
   if (fresh) {
     net->pc_age            = 0;
     net->pc_dt             = dt;
     net->pc_iterations_ref = its;
-  } else if (its > 2 * net->pc_iterations_ref + 4) net->pc_age = net->pc_reuse_max; /* reuse no longer pays */
+    net->pc_setup_flops    = flops_setup;
+    net->pc_solve_flops    = flops_solve;
+    net->pc_excess_flops   = 0;
+  } else if (net->pc_setup_flops > 0) {
+    net->pc_excess_flops += PetscMax(flops_solve - net->pc_solve_flops, 0);
+    if (net->pc_excess_flops > net->pc_setup_flops) {
+      PetscCall(PetscInfo(NULL, "preconditioner rebuilt after %" PetscInt_FMT " solves: they cost %g flops more than their first, its set-up %g\n", net->pc_age + 1,
+                          net->pc_excess_flops, net->pc_setup_flops));
+      net->pc_age = PN_PC_STALE;
+    }
+  } else if (its > 2 * net->pc_iterations_ref + 4) net->pc_age = PN_PC_STALE;
   net->pc_age++;
   PetscCall(VecGetArray(net->x, &x));
   /* A filling pore's brine is held by its menisci: the change of its

@@ -14,7 +14,7 @@ PetscErrorCode PnNetworkSetPhase(PnNetwork net, PetscInt pore, PnPhase phase)
   net->phase[pore] = phase;
   if (phase == PN_GAS) net->pressure[pore] = net->gas_pressure;
   net->volume_prev[pore] = net->pore_swept[pore];
-  net->pc_age            = net->pc_reuse_max; /* the operator changed */
+  net->pc_age            = PN_PC_STALE; /* the operator changed */
   PetscFunctionReturn(0);
 }
 
@@ -276,7 +276,7 @@ PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ni
     mark_drained_brine(net, ptr, adj, drained, queue); /* its brine no longer passes through it */
     spread_brine(net, b, stored, ptr, adj, drained);   /* a held pore stores none by compression */
   }
-  if (*ninvaded) net->pc_age = net->pc_reuse_max;
+  if (*ninvaded) net->pc_age = PN_PC_STALE;
   PetscCall(PetscFree2(ptr, adj));
   PetscCall(PetscFree2(drained, queue));
   PetscCall(PetscFree(h.c));
@@ -327,7 +327,7 @@ PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
   }
   PetscCall(PetscFree2(ptr, adj));
   PetscCall(PetscFree2(drained, queue));
-  if (changed) net->pc_age = net->pc_reuse_max;
+  if (changed) net->pc_age = PN_PC_STALE;
   if (net->gas_amount >= 0) {
     PetscCall(PnNetworkGetGasVolume(net, &V));
     net->gas_pressure = net->gas_amount / V;
