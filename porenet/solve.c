@@ -328,7 +328,7 @@ static PetscErrorCode initial_guess(PnNetwork net, double dt)
 
 /* A preconditioner built for another time step (or for the steady system)
  * has the wrong storage diagonal: reused, it costs more iterations than a
- * fresh one (25 against 3 at 2e5 pores, steady to dt = 1e-6 s). */
+ * fresh one (25 against 1 at 2e5 pores, steady to dt = 1e-6 s). */
 static PetscBool preconditioner_fits_dt(PnNetwork net, double dt)
 {
   if (dt <= 0 || net->pc_dt <= 0) return dt <= 0 && net->pc_dt <= 0 ? PETSC_TRUE : PETSC_FALSE;
