@@ -683,18 +683,13 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
   PetscFunctionReturn(0);
 }
 
-static PetscInt flip_root(PetscInt *parent, PetscInt i)
-{
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
 /* After flips alone the pores keep their numbers, and the cells of each
  * group of pores flipped with one another tile the same area before and
  * after. A group of brine pores pools its previous volume (shared in
  * proportion to the new volumes) and its brine (one pressure, the mean
  * weighted by the previous volumes), so brine is conserved within each
- * group, at O(flips) cost. A group with gas or a filling pore is left to
+ * group; the pooling costs O(flips), the origin map O(pores). A group with
+ * gas or a filling pore is left to
  * the general carry, which decides the phases: handled = FALSE, nothing
  * changed. */
 static PetscErrorCode carry_state_flips(PnNetwork net, PetscInt nflips, const PetscInt *pairs, PnUpdateInfo *info, PetscBool *handled)
@@ -711,10 +706,10 @@ static PetscErrorCode carry_state_flips(PnNetwork net, PetscInt nflips, const Pe
     slot[pairs[k]]   = -1;
   }
   for (PetscInt f = 0; f < nflips; f++) {
-    const PetscInt a = flip_root(parent, pairs[2 * f]), b = flip_root(parent, pairs[2 * f + 1]);
+    const PetscInt a = PnFindRoot(parent, pairs[2 * f]), b = PnFindRoot(parent, pairs[2 * f + 1]);
     if (a != b) parent[a] = b;
   }
-  for (PetscInt k = 0; k < 2 * nflips; k++) parent[pairs[k]] = flip_root(parent, pairs[k]);
+  for (PetscInt k = 0; k < 2 * nflips; k++) parent[pairs[k]] = PnFindRoot(parent, pairs[k]);
   PetscCall(PetscMalloc2(2 * nflips + 1, &member, 6 * nflips + 3, &sum));
   for (PetscInt k = 0; k < 2 * nflips; k++) {
     const PetscInt x = pairs[k], r = parent[x];

@@ -97,6 +97,13 @@ struct _p_PnNetwork {
   PetscInt *cluster, *sealed; /* scratch, npore */
 };
 
+/* Union-find: the root of i's set, halving the path on the way. */
+static inline PetscInt PnFindRoot(PetscInt *parent, PetscInt i)
+{
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
 /* pc_age at or beyond any limit: the next solve builds a fresh preconditioner. */
 #define PN_PC_STALE (PETSC_MAX_INT / 2)
 

@@ -155,15 +155,6 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
   PetscFunctionReturn(0);
 }
 
-static PetscInt find_root(PetscInt *parent, PetscInt i)
-{
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i         = parent[i];
-  }
-  return i;
-}
-
 /* Marks pores of clusters (connected through open throats) that reach no
  * open fixed-pressure boundary: sealed[i] = 1. Returns their number. */
 static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
@@ -176,18 +167,18 @@ static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
     if (th->q >= 0 && PnFlowConductance(net, t) > 0) {
-      PetscInt a = find_root(parent, th->p), b = find_root(parent, th->q);
+      PetscInt a = PnFindRoot(parent, th->p), b = PnFindRoot(parent, th->q);
       if (a != b) parent[a] = b;
     }
   }
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
-    if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE && PnFlowConductance(net, t) > 0) sealed[find_root(parent, th->p)] = 0;
+    if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE && PnFlowConductance(net, t) > 0) sealed[PnFindRoot(parent, th->p)] = 0;
   }
   for (PetscInt i = 0; i < net->npore; i++)
-    if (net->phase[i] == PN_FILLING) sealed[find_root(parent, i)] = 0; /* a held pore fixes its cluster's level */
+    if (net->phase[i] == PN_FILLING) sealed[PnFindRoot(parent, i)] = 0; /* a held pore fixes its cluster's level */
   for (PetscInt i = 0; i < net->npore; i++) {
-    sealed[i] = net->phase[i] == PN_BRINE ? sealed[find_root(parent, i)] : 0; /* gas and filling pores are held */
+    sealed[i] = net->phase[i] == PN_BRINE ? sealed[PnFindRoot(parent, i)] : 0; /* gas and filling pores are held */
     count += sealed[i];
   }
   return count;
@@ -248,7 +239,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
       PetscCall(PetscCalloc2(net->npore, &change, net->npore, &volume));
       for (PetscInt i = 0; i < net->npore; i++)
         if (sealed[i]) {
-          const PetscInt root = find_root(net->cluster, i);
+          const PetscInt root = PnFindRoot(net->cluster, i);
           change[root] += net->pore_swept[i] - net->volume_prev[i];
           volume[root] += net->pore_volume[i];
         }
@@ -415,9 +406,9 @@ static PetscErrorCode solve(PnNetwork net, double dt)
    * in flops (a factorisation) is rebuilt once the solves since it was
    * built have cost more than their first did, in all, by its set-up's
    * flops: at most twice the cost of the best schedule (the ski-rental
-   * rule), with no clock, so a run repeats exactly. Counted flops put a
-   * 2e5-pore CHOLMOD factor at 20 solves, a 2e6-pore one at about 60.
-   * One that is not counted (hypre's) is rebuilt when the iterations
+   * rule), with no clock, so a run repeats exactly (a 2e5-pore CHOLMOD
+   * factor counts the flops of 43 triangular solves). One that is not
+   * counted (hypre's) is rebuilt when the iterations
    * exceed twice their first count plus four. */
   if (fresh) {
     net->pc_age            = 0;

@@ -210,12 +210,13 @@ PetscErrorCode PnNetworkLinkThroats(PnNetwork net)
  * moves from P to Q and that of a -> d from Q to P. Only the two cells'
  * corners and three throats change, so a flip costs O(1). Appends the five
  * throats of the two cells to touched_throats. */
-static void flip_throat(PnNetwork net, PetscInt t, PetscInt c, PetscInt d, PetscInt *touched_throats, PetscInt *ntouched)
+static void flip_throat(PnNetwork net, PetscInt t, PetscInt *touched_throats, PetscInt *ntouched)
 {
   PnThroat      *th = &net->throat[t];
   const PetscInt a = th->a, b = th->b, P = th->p, Q = th->q;
   const PetscInt sP = net->cell_ptr[P], sQ = net->cell_ptr[Q];
   const PetscInt kP = corner_of_edge(net, P, a, b) - sP, kQ = corner_of_edge(net, Q, b, a) - sQ;
+  const PetscInt c = net->cell_grain[sP + (kP + 2) % 3], d = net->cell_grain[sQ + (kQ + 2) % 3];
   const PetscInt t_bc = net->corner_throat_next[sP + (kP + 1) % 3], t_ca = net->corner_throat_next[sP + (kP + 2) % 3];
   const PetscInt t_ad = net->corner_throat_next[sQ + (kQ + 1) % 3], t_db = net->corner_throat_next[sQ + (kQ + 2) % 3];
   PetscInt      *cP = &net->cell_grain[sP], *cQ = &net->cell_grain[sQ], *lP = &net->corner_throat_next[sP], *lQ = &net->corner_throat_next[sQ];
@@ -292,16 +293,12 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
       }
       touched[th->p] = touched[th->q] = PETSC_TRUE;
       if (2 * (*nflips + flips) + 2 > npairs_max) {
-        PetscInt *grown;
         npairs_max = 2 * npairs_max + 64;
-        PetscCall(PetscMalloc1(npairs_max, &grown));
-        if (pairs) PetscCall(PetscArraycpy(grown, pairs, 2 * (*nflips + flips)));
-        PetscCall(PetscFree(pairs));
-        pairs = grown;
+        PetscCall(PetscRealloc(sizeof(*pairs) * npairs_max, &pairs));
       }
       pairs[2 * (*nflips + flips)]     = th->p;
       pairs[2 * (*nflips + flips) + 1] = th->q;
-      flip_throat(net, t, c, d, next, &nnext);
+      flip_throat(net, t, next, &nnext);
       flips++;
     }
     if (blocked) break;
