@@ -29,6 +29,7 @@ typedef struct {
   double    rate, p_ref, p_hold, at[2];
   double    amount; /* isothermal gas amount as p V (Pa m^3) */
   PetscInt  entered, injector;
+  double    injector_xy[2]; /* the injector pore's node at the last interval */
   PetscInt  burst_cap, capped; /* pores one burst may enter (0: all eligible), bursts that hit it */
   PetscBool drained_all;       /* every side holds the brine at 0, not only the top */
   PetscInt  broken0; /* bonds broken before the gas */
@@ -135,6 +136,8 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
       if (d < best) best = d, s->injector = i;
     }
     PetscCall(PnNetworkSetPhase(dp->net, s->injector, PN_GAS));
+    s->injector_xy[0] = node[2 * s->injector];
+    s->injector_xy[1] = node[2 * s->injector + 1];
     for (int side = 0; side < PN_NSIDES; side++) {
       PetscBool touches;
       if (side != PN_SIDE_YMAX && !s->drained_all) continue;
@@ -154,7 +157,7 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
     for (PetscInt i = 0; i < dp->ngrain; i++) s->xy0[2 * i] = dp->disk[i].x, s->xy0[2 * i + 1] = dp->disk[i].y;
     s->series = fopen(path, "w");
     PetscCheck(s->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
-    fprintf(s->series, "t,p_gas,gas_pores,filling_pores,gas_volume,broken_bonds,entered\n");
+    fprintf(s->series, "t,p_gas,gas_pores,filling_pores,gas_volume,broken_bonds,entered,brine_change\n");
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "gas-injection: injector pore %" PetscInt_FMT " at (%.4g, %.4g) mm; %s\n", s->injector, 1e3 * node[2 * s->injector],
                           1e3 * node[2 * s->injector + 1], s->rate_mode ? "constant rate" : "constant pressure"));
   }
@@ -169,20 +172,38 @@ static PetscErrorCode before_solve(DpCoupler dp, void *ctx)
   PetscInt      n;
 
   PetscFunctionBeginUser;
-  /* the injector moves with its grains; keep it gas after rebuilds */
+  /* The injector moves with its grains: a pore renumbered by a rebuild is
+   * followed through its origin; if its cell was remeshed, the gas pore
+   * nearest where it was takes over (setting a remeshed brine pore gas
+   * would delete the brine it holds; only without any gas pore is one
+   * set gas). */
   {
     const PetscInt *origin;
+    const PnPhase  *phase;
+    const double   *node;
+    PetscInt        npore, nearest = -1, nearest_gas = -1;
+    double          d_any = PETSC_MAX_REAL, d_gas = PETSC_MAX_REAL;
     PetscCall(PnNetworkGetPoreOrigin(dp->net, &origin));
+    PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
+    PetscCall(PnNetworkGetPhases(dp->net, &phase));
+    PetscCall(PnNetworkGetPoreNodes(dp->net, &node));
     if (origin) {
-      PetscInt npore;
-      PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
-      for (PetscInt i = 0; i < npore; i++)
-        if (origin[i] == s->injector) {
-          s->injector = i;
-          break;
-        }
+      PetscInt found = -1;
+      for (PetscInt i = 0; i < npore && found < 0; i++)
+        if (origin[i] == s->injector) found = i;
+      s->injector = found;
     }
-    PetscCall(PnNetworkSetPhase(dp->net, s->injector, PN_GAS));
+    if (s->injector < 0 || phase[s->injector] != PN_GAS) {
+      for (PetscInt i = 0; i < npore; i++) {
+        const double d = PetscSqr(node[2 * i] - s->injector_xy[0]) + PetscSqr(node[2 * i + 1] - s->injector_xy[1]);
+        if (d < d_any) d_any = d, nearest = i;
+        if (phase[i] == PN_GAS && d < d_gas) d_gas = d, nearest_gas = i;
+      }
+      s->injector = nearest_gas >= 0 ? nearest_gas : nearest;
+      if (nearest_gas < 0) PetscCall(PnNetworkSetPhase(dp->net, s->injector, PN_GAS));
+    }
+    s->injector_xy[0] = node[2 * s->injector];
+    s->injector_xy[1] = node[2 * s->injector + 1];
   }
   s->amount += s->p_ref * s->rate * dp->interval * dp->dt;
   PetscCall(set_gas_pressure(dp, s));
@@ -213,7 +234,8 @@ static PetscErrorCode report(DpCoupler dp, void *ctx)
     PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
     PetscCall(PnNetworkGetPressures(dp->net, &p));
     for (PetscInt i = 0; i < npore; i++) ngas += phase[i] == PN_GAS, nfill += phase[i] == PN_FILLING;
-    fprintf(s->series, "%.9g,%.9g,%" PetscInt_FMT ",%" PetscInt_FMT ",%.9g,%" PetscInt_FMT ",%" PetscInt_FMT "\n", DpCouplerSceneTime(dp), p[s->injector], ngas, nfill, V, dp->nbroken, s->entered);
+    fprintf(s->series, "%.9g,%.9g,%" PetscInt_FMT ",%" PetscInt_FMT ",%.9g,%" PetscInt_FMT ",%" PetscInt_FMT ",%.9g\n", DpCouplerSceneTime(dp), p[s->injector], ngas, nfill, V, dp->nbroken,
+            s->entered, W + O - s->brine0);
     fflush(s->series);
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "  gas: p_g %.5g Pa, %" PetscInt_FMT " gas pores, %" PetscInt_FMT " filling, %" PetscInt_FMT " entered, %" PetscInt_FMT " bursts capped%s\n", p[s->injector], ngas,
                           nfill, s->entered, s->capped, s->breakthrough ? ", BREAKTHROUGH at a drained side" : ""));

@@ -44,6 +44,7 @@ PetscErrorCode PnNetworkCheckpoint(PnNetwork net, hid_t g)
   dims[0] = (hsize_t)net->npore;
   PetscCall(PnH5WriteDataset(g, "pressure", H5T_NATIVE_DOUBLE, 1, dims, net->pressure, "Pa"));
   PetscCall(PnH5WriteDataset(g, "volume_prev", H5T_NATIVE_DOUBLE, 1, dims, net->volume_prev, "m^3"));
+  PetscCall(PnH5WriteDataset(g, "stored_prev", H5T_NATIVE_DOUBLE, 1, dims, net->stored_prev, "m^3"));
   PetscCall(PnH5WriteDataset(g, "fill_volume", H5T_NATIVE_DOUBLE, 1, dims, net->fill_volume, "m^3"));
   PetscCall(PnH5WriteDataset(g, "fill_capillary", H5T_NATIVE_DOUBLE, 1, dims, net->fill_capillary, "Pa"));
   PetscCall(PetscMalloc1(net->npore + 1, &phase));
@@ -128,6 +129,7 @@ PetscErrorCode PnNetworkSetUpFromCheckpoint(PnNetwork net, hid_t g)
   n = (size_t)net->npore;
   PetscCall(PnH5ReadDataset(g, "pressure", H5T_NATIVE_DOUBLE, n, net->pressure));
   PetscCall(PnH5ReadDataset(g, "volume_prev", H5T_NATIVE_DOUBLE, n, net->volume_prev));
+  PetscCall(PnH5ReadDataset(g, "stored_prev", H5T_NATIVE_DOUBLE, n, net->stored_prev));
   PetscCall(PnH5ReadDataset(g, "fill_volume", H5T_NATIVE_DOUBLE, n, net->fill_volume));
   PetscCall(PnH5ReadDataset(g, "fill_capillary", H5T_NATIVE_DOUBLE, n, net->fill_capillary));
   PetscCall(PetscMalloc1(n + 1, &phase));

@@ -100,6 +100,7 @@ PetscErrorCode PnNetworkDestroy(PnNetwork *net)
   PetscCall(PetscFree2((*net)->fill_volume, (*net)->fill_capillary));
   PetscCall(PetscFree((*net)->pore_origin));
   PetscCall(PetscFree((*net)->volume_prev));
+  PetscCall(PetscFree((*net)->stored_prev));
   PetscCall(PetscFree((*net)->grain));
   PetscCall(PetscFree((*net)->bond));
   PetscCall(PetscFree((*net)->bond_slot));
@@ -228,6 +229,7 @@ static PetscErrorCode apply_parameters(PnNetwork net)
   if (net->cpar.thickness != net->h)
     for (PetscInt i = 0; i < net->npore; i++) {
       net->volume_prev[i] *= net->h / net->cpar.thickness;
+      net->stored_prev[i] *= net->h / net->cpar.thickness;
       if (net->split_valid) net->split_dV[i] *= net->h / net->cpar.thickness;
     }
   net->cpar.thickness = net->h;
@@ -531,6 +533,7 @@ PetscErrorCode PnNetworkAllocState(PnNetwork net)
   PetscCall(PetscCalloc2(net->npore + 1, &net->fill_volume, net->npore + 1, &net->fill_capillary));
   PetscCall(PetscMalloc1(net->npore + 1, &net->volume_prev));
   PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
+  PetscCall(PetscCalloc1(net->npore + 1, &net->stored_prev)); /* at zero pressure */
   net->have_volume_prev = PETSC_TRUE;
   net->setup            = PETSC_TRUE;
   PetscFunctionReturn(0);
@@ -587,13 +590,123 @@ static PetscBool same_cell(const PetscInt *a, const PetscInt *b, PetscInt m)
   return PETSC_TRUE;
 }
 
+/* The phases and held brine of remeshed pores pick[0..n): new cells over
+ * the space of old ones that held gas G and brine B (volumes, the brine as
+ * at zero pressure). Taken in order of their keys, most gas-like first,
+ * they are gas while G fills them, one is filling with what is left of G,
+ * and the rest are brine; B is shared by the room each leaves for brine.
+ * So a remeshed region keeps its brine, has its gas where the gas was, and
+ * its brine takes up the region's change of volume as a brine region does.
+ * Without room for brine the last pore holds it, filling. p_brine >= 0 replaces the pressure of the brine pores;
+ * pick is sorted. */
+typedef struct {
+  double   key;
+  PetscInt pore;
+} Pick;
+
+static int compare_picks_gas_first(const void *pa, const void *pb)
+{
+  const Pick *a = pa, *b = pb;
+  return (a->key < b->key) - (a->key > b->key);
+}
+
+/* Pore i filling, gas fill in it, its meniscus relaxed to the body (none
+ * in a pore of no volume). */
+static void set_filling(PnNetwork net, PetscInt i, double fill, PnPhase *phase, double *p, double *fill_v, double *fill_e)
+{
+  phase[i]  = PN_FILLING;
+  fill_v[i] = fill;
+  fill_e[i] = net->pore_volume[i] > 0 ? PnBodyCapillaryPressure(net, i) : 0;
+  p[i]      = net->gas_pressure - fill_e[i];
+}
+
+/* Adds what an old pore held to the gas and brine (brine as volume at zero
+ * pressure) of the region it is remeshed into. */
+static void held_by(PnPhase phase, double volume_prev, double stored_prev, double fill_volume, double *gas, double *brine)
+{
+  if (phase == PN_BRINE) *brine += volume_prev + stored_prev;
+  else if (phase == PN_FILLING) {
+    *brine += volume_prev - fill_volume;
+    *gas += fill_volume;
+  } else *gas += volume_prev;
+}
+
+static void share_brine(PnNetwork net, Pick *pick, PetscInt n, double G, double B, double p_brine, PnPhase *phase, double *p, double *v, double *stored, double *fill_v,
+                        double *fill_e)
+{
+  double   gas = G, space = 0; /* the room left for brine */
+  PetscInt filling = -1, first_brine = -1;
+  if (n == 0) return;
+  qsort(pick, (size_t)n, sizeof(*pick), compare_picks_gas_first);
+  for (PetscInt k = 0; k < n; k++) {
+    const PetscInt i = pick[k].pore;
+    const double   V = net->pore_swept[i];
+    v[i] = V;
+    stored[i] = fill_v[i] = fill_e[i] = 0;
+    if (gas > 0 && V > 0 && gas >= V) {
+      phase[i] = PN_GAS;
+      p[i]     = net->gas_pressure;
+      gas -= V;
+    } else if (gas > 0 && V > 0) {
+      set_filling(net, i, gas, phase, p, fill_v, fill_e);
+      space += V - gas;
+      gas     = 0;
+      filling = i;
+    } else {
+      phase[i] = PN_BRINE;
+      if (p_brine >= 0) p[i] = p_brine;
+      if (first_brine < 0) first_brine = i;
+      space += PetscMax(V, 0);
+    }
+  }
+  /* B shared by the room each pore has for brine: no pore holds less than
+   * none, the region's change of volume spread over them */
+  if (space > 0) {
+    for (PetscInt k = 0; k < n; k++) {
+      const PetscInt i = pick[k].pore;
+      if (phase[i] == PN_BRINE) v[i] = B * PetscMax(net->pore_swept[i], 0) / space;
+      else if (i == filling) fill_v[i] = net->pore_swept[i] - B * (net->pore_swept[i] - fill_v[i]) / space;
+    }
+  } else if (first_brine >= 0) v[first_brine] = B;
+  else set_filling(net, pick[n - 1].pore, net->pore_swept[pick[n - 1].pore] - B, phase, p, fill_v, fill_e);
+}
+
+/* Pores gone with none new in their place (a thin hull cell peeled, cells
+ * merged into a neighbour): their brine goes to the brine pores that share
+ * a grain with them, in proportion to their volumes (to every brine pore
+ * if none does). */
+static PetscErrorCode brine_to_neighbours(PnNetwork net, PetscInt old_npore, const PetscInt *old_ptr, const PetscInt *old_grain, const PetscBool *used, double brine,
+                                          const PnPhase *phase, double *v)
+{
+  PetscBool *near, *takes;
+  double     volume = 0;
+
+  PetscFunctionBeginUser;
+  if (brine == 0) PetscFunctionReturn(0);
+  PetscCall(PetscCalloc2(net->ngrain, &near, net->npore + 1, &takes));
+  for (PetscInt q = 0; q < old_npore; q++)
+    if (!used[q])
+      for (PetscInt k = old_ptr[q]; k < old_ptr[q + 1]; k++) near[old_grain[k]] = PETSC_TRUE;
+  for (int all = 0; all < 2 && volume == 0; all++)
+    for (PetscInt i = 0; i < net->npore; i++) {
+      takes[i] = PETSC_FALSE;
+      if (phase[i] != PN_BRINE) continue;
+      for (PetscInt k = net->cell_ptr[i]; k < net->cell_ptr[i + 1] && !takes[i]; k++) takes[i] = all || near[net->cell_grain[k]] ? PETSC_TRUE : PETSC_FALSE;
+      if (takes[i]) volume += PetscMax(net->pore_volume[i], 0);
+    }
+  for (PetscInt i = 0; i < net->npore && volume > 0; i++)
+    if (takes[i]) v[i] += brine * PetscMax(net->pore_volume[i], 0) / volume;
+  PetscCall(PetscFree2(near, takes));
+  PetscFunctionReturn(0);
+}
+
 /* After a rebuild: pores with the grains of an old pore inherit its state;
  * new pores take the mean of the pressures around their grains. */
 static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const PetscInt *old_ptr, const PetscInt *old_grain, const double *old_p,
                                   const double *old_v, PnUpdateInfo *info)
 {
   PoreKey  *old_keys;
-  double   *grain_p, *grain_w, *grain_gas, *p, *v, *fill_v, *fill_e;
+  double   *grain_p, *grain_w, *grain_gas, *p, *v, *stored, *fill_v, *fill_e, *gas_share;
   PnPhase  *phase, *old_phase = net->phase;
   PetscBool *used;
 
@@ -604,6 +717,8 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
   PetscCall(PetscCalloc1(old_npore + 1, &used));
   PetscCall(PetscMalloc1(net->npore + 1, &p));
   PetscCall(PetscMalloc1(net->npore + 1, &v));
+  PetscCall(PetscCalloc1(net->npore + 1, &stored));
+  PetscCall(PetscMalloc1(net->npore + 1, &gas_share));
   PetscCall(PetscCalloc2(net->npore + 1, &fill_v, net->npore + 1, &fill_e));
   for (PetscInt q = 0; q < old_npore; q++) {
     pore_key(old_ptr, old_grain, q, &old_keys[q]);
@@ -625,6 +740,7 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
     if (hit && same_cell(&net->cell_grain[net->cell_ptr[i]], &old_grain[old_ptr[hit->pore]], m)) {
       p[i]            = old_p[hit->pore];
       v[i]            = old_v[hit->pore];
+      stored[i]       = net->stored_prev[hit->pore];
       phase[i]        = old_phase[hit->pore];
       fill_v[i]       = net->fill_volume[hit->pore];
       fill_e[i]       = net->fill_capillary[hit->pore];
@@ -641,66 +757,82 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
           w += 1;
         }
       }
-      /* a new pore is gas where most of the old pores around its grains
-       * were (a filling pore that is remeshed starts again as brine) */
-      phase[i] = w > 0 && gas > 0.5 * w ? PN_GAS : PN_BRINE;
-      p[i]     = phase[i] == PN_GAS ? net->gas_pressure : w > 0 ? sum / w : 0;
-      v[i] = net->pore_volume[i]; /* set below from the gone pores */
+      /* the share of gas among the old pores around its grains orders
+       * the new pores for the brine (below) */
+      gas_share[i] = w > 0 ? gas / w : 0;
+      p[i]         = w > 0 ? sum / w : 0;
       net->pore_origin[i] = -1;
       info->pores_new++;
     }
   }
   info->pores_gone = 0;
   {
-    /* The new pores fill the space of the gone ones: give them the gone
-     * pores' previous volume in proportion to their own, so the volume
-     * change of a remeshed region still enters the next transient step and
-     * brine mass is conserved across the rebuild. */
-    double gone_prev = 0, new_now = 0;
+    /* The new pores hold the gas and brine the gone ones held, the gas
+     * those with the most gas around their grains. All new pores share
+     * them, as a full retriangulation (rare: flips repair nearly every
+     * update) leaves no regions to share them within. */
+    double   gone_gas = 0, gone_brine = 0;
+    PetscInt npick = 0;
+    Pick    *pick;
+    PetscCall(PetscMalloc1(info->pores_new + 1, &pick));
     for (PetscInt q = 0; q < old_npore; q++)
       if (!used[q]) {
         info->pores_gone++;
-        gone_prev += old_v[q];
+        held_by(old_phase[q], old_v[q], net->stored_prev[q], net->fill_volume[q], &gone_gas, &gone_brine);
       }
     for (PetscInt i = 0; i < net->npore; i++)
-      if (net->pore_origin[i] < 0) new_now += net->pore_volume[i];
-    if (new_now > 0)
-      for (PetscInt i = 0; i < net->npore; i++)
-        if (net->pore_origin[i] < 0) v[i] = net->pore_volume[i] * gone_prev / new_now; /* exact volumes as weights: positive */
+      if (net->pore_origin[i] < 0) pick[npick++] = (Pick){gas_share[i], i};
+    if (npick == 0) PetscCall(brine_to_neighbours(net, old_npore, old_ptr, old_grain, used, gone_brine, phase, v));
+    else if (gone_gas > 0) share_brine(net, pick, npick, gone_gas, gone_brine, -1, phase, p, v, stored, fill_v, fill_e);
+    else {
+      /* a brine region: its pores pool what it held in proportion to their volumes */
+      double now = 0;
+      for (PetscInt k = 0; k < npick; k++) now += net->pore_volume[pick[k].pore];
+      for (PetscInt k = 0; k < npick; k++) {
+        const PetscInt i = pick[k].pore;
+        phase[i] = PN_BRINE;
+        v[i]     = now > 0 ? gone_brine * net->pore_volume[i] / now : 0;
+      }
+    }
+    PetscCall(PetscFree(pick));
   }
   PetscCall(PetscFree(net->pressure));
   PetscCall(PetscFree(net->volume_prev));
+  PetscCall(PetscFree(net->stored_prev));
   PetscCall(PetscFree(net->phase));
   PetscCall(PetscFree2(net->fill_volume, net->fill_capillary));
   net->pressure    = p;
   net->volume_prev = v;
+  net->stored_prev = stored;
   net->phase       = phase;
   net->fill_volume = fill_v;
   net->fill_capillary  = fill_e;
   PetscCall(PetscFree(old_keys));
   PetscCall(PetscFree3(grain_p, grain_w, grain_gas));
   PetscCall(PetscFree(used));
+  PetscCall(PetscFree(gas_share));
   PetscFunctionReturn(0);
 }
 
 /* After flips alone the pores keep their numbers, and the cells of each
  * group of pores flipped with one another tile the same area before and
- * after. A group of brine pores pools its previous volume (shared in
- * proportion to the new volumes) and its brine (one pressure, the mean
- * weighted by the previous volumes), so brine is conserved within each
- * group; the pooling costs O(flips), the origin map O(pores). A group with
- * gas or a filling pore is left to
- * the general carry, which decides the phases: handled = FALSE, nothing
- * changed. */
-static PetscErrorCode carry_state_flips(PnNetwork net, PetscInt nflips, const PetscInt *pairs, PnUpdateInfo *info, PetscBool *handled)
+ * after. A group of brine pores pools what it held (shared in proportion
+ * to the new volumes) and its brine pressure (the mean weighted by the
+ * previous volumes), so brine is conserved within each group; a group with
+ * gas or filling pores shares its gas and brine as a remeshed region does
+ * (share_brine), the gas to the pores that were gas. O(flips), the origin
+ * map O(pores). */
+static PetscErrorCode carry_state_flips(PnNetwork net, PetscInt nflips, const PetscInt *pairs, PnUpdateInfo *info)
 {
+  /* of the brine pores: previous volume, its product with the pressure,
+   * stored by compression; of all: new volume, gas and brine held, pores
+   * not brine, the group's first place in pick and its size */
+  enum { VOLUME, VOLUME_P, STORED, NEW_VOLUME, GAS, HELD, NONBRINE, FIRST, COUNT, NSUM };
   PetscInt *parent = net->cluster, *slot = net->sealed, *member, nmember = 0, nslot = 0;
-  double   *sum; /* per group: previous volume, previous volume x pressure, new volume */
+  double   *sum;
+  Pick     *pick;
 
   PetscFunctionBeginUser;
-  *handled = PETSC_FALSE;
-  for (PetscInt k = 0; k < 2 * nflips; k++)
-    if (net->phase[pairs[k]] != PN_BRINE) PetscFunctionReturn(0);
   for (PetscInt k = 0; k < 2 * nflips; k++) {
     parent[pairs[k]] = pairs[k];
     slot[pairs[k]]   = -1;
@@ -710,36 +842,61 @@ static PetscErrorCode carry_state_flips(PnNetwork net, PetscInt nflips, const Pe
     if (a != b) parent[a] = b;
   }
   for (PetscInt k = 0; k < 2 * nflips; k++) parent[pairs[k]] = PnFindRoot(parent, pairs[k]);
-  PetscCall(PetscMalloc2(2 * nflips + 1, &member, 6 * nflips + 3, &sum));
+  PetscCall(PetscMalloc3(2 * nflips + 1, &member, NSUM * (2 * nflips + 1), &sum, 2 * nflips + 1, &pick));
   for (PetscInt k = 0; k < 2 * nflips; k++) {
     const PetscInt x = pairs[k], r = parent[x];
     double        *g;
     if (r < 0) continue; /* counted already */
     if (slot[r] < 0) {
       slot[r] = nslot++;
-      PetscCall(PetscArrayzero(&sum[3 * slot[r]], 3));
+      PetscCall(PetscArrayzero(&sum[NSUM * slot[r]], NSUM));
     }
-    g = &sum[3 * slot[r]];
-    g[0] += net->volume_prev[x];
-    g[1] += net->volume_prev[x] * net->pressure[x];
-    g[2] += net->pore_volume[x];
+    g = &sum[NSUM * slot[r]];
+    if (net->phase[x] == PN_BRINE) {
+      g[VOLUME] += net->volume_prev[x];
+      g[VOLUME_P] += net->volume_prev[x] * net->pressure[x];
+    }
+    g[NEW_VOLUME] += net->pore_volume[x];
+    g[STORED] += net->stored_prev[x];
+    held_by(net->phase[x], net->volume_prev[x], net->stored_prev[x], net->fill_volume[x], &g[GAS], &g[HELD]);
+    g[NONBRINE] += net->phase[x] != PN_BRINE;
+    g[COUNT] += 1;
     member[nmember++] = x;
     slot[x]           = slot[r]; /* a member's group, kept once it is marked */
     parent[x]         = -1;
   }
-  if (!net->pore_origin) PetscCall(PetscMalloc1(net->npore + 1, &net->pore_origin));
-  for (PetscInt i = 0; i < net->npore; i++) net->pore_origin[i] = i;
+  /* the members of each group side by side in pick */
+  for (PetscInt c = 0, start = 0; c < nslot; c++) {
+    sum[NSUM * c + FIRST] = start;
+    start += (PetscInt)sum[NSUM * c + COUNT];
+    sum[NSUM * c + COUNT] = 0;
+  }
   for (PetscInt m = 0; m < nmember; m++) {
     const PetscInt x = member[m];
-    const double  *g = &sum[3 * slot[x]];
-    net->pressure[x]    = g[0] > 0 ? g[1] / g[0] : net->pressure[x];
-    net->volume_prev[x] = g[0] * net->pore_volume[x] / g[2];
+    double        *g = &sum[NSUM * slot[x]];
+    pick[(PetscInt)(g[FIRST] + g[COUNT]++)] = (Pick){net->phase[x] == PN_BRINE ? 0 : net->phase[x] == PN_FILLING ? 0.5 : 1, x};
+  }
+  if (!net->pore_origin) PetscCall(PetscMalloc1(net->npore + 1, &net->pore_origin));
+  for (PetscInt i = 0; i < net->npore; i++) net->pore_origin[i] = i;
+  for (PetscInt c = 0; c < nslot; c++) {
+    const double *g = &sum[NSUM * c];
+    if (g[NONBRINE] > 0)
+      share_brine(net, &pick[(PetscInt)g[FIRST]], (PetscInt)g[COUNT], g[GAS], g[HELD], g[VOLUME] > 0 ? g[VOLUME_P] / g[VOLUME] : -1, net->phase, net->pressure, net->volume_prev, net->stored_prev,
+                  net->fill_volume, net->fill_capillary);
+  }
+  for (PetscInt m = 0; m < nmember; m++) {
+    const PetscInt x = member[m];
+    const double  *g = &sum[NSUM * slot[x]];
+    if (g[NONBRINE] == 0) {
+      net->pressure[x]    = g[VOLUME] > 0 ? g[VOLUME_P] / g[VOLUME] : net->pressure[x];
+      net->volume_prev[x] = g[VOLUME] * net->pore_volume[x] / g[NEW_VOLUME];
+      net->stored_prev[x] = g[STORED] * net->pore_volume[x] / g[NEW_VOLUME];
+    }
     net->pore_origin[x] = -1;
   }
   info->pores_kept = net->npore - nmember;
   info->pores_new = info->pores_gone = nmember;
-  PetscCall(PetscFree2(member, sum));
-  *handled = PETSC_TRUE;
+  PetscCall(PetscFree3(member, sum, pick));
   PetscFunctionReturn(0);
 }
 
@@ -773,7 +930,7 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
      * the cells. The previous cells are kept to carry state across. */
     PetscInt  old_npore = net->npore, *old_ptr, *old_grain, *pairs = NULL;
     double   *old_p = net->pressure, *old_v = net->volume_prev;
-    PetscBool repaired, carried = PETSC_FALSE;
+    PetscBool repaired;
     PetscCall(PetscMalloc2(old_npore + 1, &old_ptr, net->ncorner + 1, &old_grain));
     PetscCall(PetscArraycpy(old_ptr, net->cell_ptr, old_npore + 1));
     PetscCall(PetscArraycpy(old_grain, net->cell_grain, net->ncorner));
@@ -784,9 +941,11 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
     PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " flips%s\n", info->flips, repaired ? "" : ", then retriangulated"));
     if (repaired) {
       PetscCall(PnNetworkFinishTopology(net, PETSC_TRUE));
-      PetscCall(carry_state_flips(net, info->flips, pairs, info, &carried));
-    } else PetscCall(build_topology(net));
-    if (!carried) PetscCall(carry_state(net, old_npore, old_ptr, old_grain, old_p, old_v, info));
+      PetscCall(carry_state_flips(net, info->flips, pairs, info));
+    } else {
+      PetscCall(build_topology(net));
+      PetscCall(carry_state(net, old_npore, old_ptr, old_grain, old_p, old_v, info));
+    }
     PetscCall(PetscFree(pairs));
     PetscCall(PetscFree2(old_ptr, old_grain));
   }
@@ -819,6 +978,9 @@ PetscErrorCode PnNetworkSetPressures(PnNetwork net, const double *p)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscArraycpy(net->pressure, p, net->npore));
+  /* the brine held follows the new pressures; the volume history stays */
+  for (PetscInt i = 0; i < net->npore; i++)
+    if (net->phase[i] == PN_BRINE) net->stored_prev[i] = PnStoredByCompression(net, i);
   net->dp_last_dt = 0; /* the last solve's change no longer leads to these */
   PetscFunctionReturn(0);
 }

@@ -147,7 +147,7 @@ PetscErrorCode PnNetworkGetGasVolume(PnNetwork net, double *volume);
  * brine pores at the last step plus their compression V p / K_f, and what
  * is left in filling pores), and the brine that has left through the held
  * sides since set-up (m^3): their sum changes only by the solver's
- * tolerance. */
+ * tolerance, also while pores move, flip and fill. */
 PetscErrorCode PnNetworkGetBrineVolume(PnNetwork net, double *volume, double *outflow);
 /* Capillary parameters of the entry-pressure law (-porenet_surface_tension,
  * -porenet_contact_angle in degrees, -porenet_entry_law). */

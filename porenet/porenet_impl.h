@@ -73,7 +73,12 @@ struct _p_PnNetwork {
   double   *fill_volume; /* filling pores: gas already in them (m^3) */
   double   *fill_capillary; /* filling pores: capillary pressure of the meniscus in the pore body */
   double    brine_outflow;   /* brine volume out through the held sides over all transient steps (m^3) */
-  double   *pressure, *volume_prev; /* volume_prev: swept volumes at the last solve */
+  /* At the last solve: volume_prev, the swept volumes (plus brine handed
+   * on since); stored_prev, what compression put into brine pores beyond
+   * that, V p / K_f (0 in the others). Their sum is the brine a pore held,
+   * as volume at zero pressure, which the backward-Euler step conserves;
+   * kept apart so that V p / K_f (1e-10 of V at 1 Pa) loses no digits. */
+  double   *pressure, *volume_prev, *stored_prev;
   PetscInt *pore_origin; /* previous index of each pore after a rebuild, -1 new; NULL: identity */
   PetscBool have_volume_prev;
 
@@ -153,6 +158,26 @@ void           PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeomet
 /* solve.c */
 PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc);
 PetscErrorCode PnNetworkFreeSolver(PnNetwork net);
+/* What compression puts into brine pore i at its present pressure and
+ * volume beyond its swept volume. */
+static inline double PnStoredByCompression(const PnNetwork net, PetscInt i)
+{
+  return net->Kf < PETSC_INFINITY ? net->pore_volume[i] * net->pressure[i] / net->Kf : 0;
+}
+
+/* Past the throat the meniscus relaxes to the pore body's curvature (the
+ * Haines jump): in 2D a circle of the body's size, radius R from its area
+ * (pi R^2 = V / h), p_body = gamma cos(theta) / R, which is below the
+ * throat's 2 gamma cos(theta) / w wherever the body is wider than the
+ * throat. The lower capillary pressure drives the brine out and keeps
+ * the meniscus from retreating at the brine's smallest fluctuation. */
+static inline double PnBodyCapillaryPressure(const PnNetwork net, PetscInt pore)
+{
+  const double c = cos(net->cap.contact_angle), R = sqrt(PetscMax(net->pore_volume[pore], 0) / (net->h * PETSC_PI));
+  if (c <= 0) return 0;
+  return R > 0 ? net->cap.surface_tension * c / R : PETSC_MAX_REAL;
+}
+
 /* twophase.c: the held pressure of a filling pore, and moving the brine
  * that left filling pores over a step of dt into their gas. */
 static inline double PnFillingPressure(const PnNetwork net, PetscInt i)

@@ -218,6 +218,10 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
       b[th->p] += g * net->bc_pressure[-1 - th->q];
     }
   }
+  /* The brine a pore holds after the step, V + V p / K_f, less what it
+   * held, volume_prev + stored_prev, is what flowed in: brine mass is
+   * conserved also while V changes (storage written as V^(n+1) dp / K_f
+   * is off by dV p / K_f). */
   if (dt > 0 && net->have_volume_prev)
     for (PetscInt i = 0; i < net->npore; i++)
       if (net->phase[i] == PN_BRINE) b[i] -= (net->pore_swept[i] - net->volume_prev[i]) / dt;
@@ -226,7 +230,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
     for (PetscInt i = 0; i < net->npore; i++) {
       const double c = net->phase[i] == PN_BRINE ? net->pore_volume[i] * (1 / net->Kf) / dt : 0;
       a[net->diag_pos[i]] += c;
-      b[i] += c * net->pressure[i];
+      if (net->phase[i] == PN_BRINE) b[i] += net->stored_prev[i] / dt;
     }
   else {
     *nsealed = find_sealed_pores(net, sealed);
@@ -432,7 +436,6 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   if (dt > 0 && net->have_volume_prev)
     for (PetscInt i = 0; i < net->npore; i++)
       if (net->phase[i] == PN_FILLING) net->fill_volume[i] += net->pore_swept[i] - net->volume_prev[i];
-  PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
   {
     PetscScalar *dp;
     PetscCall(VecGetArray(net->dp_last, &dp));
@@ -442,6 +445,8 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   }
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));
   PetscCall(VecRestoreArray(net->x, &x));
+  PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
+  for (PetscInt i = 0; i < net->npore; i++) net->stored_prev[i] = net->phase[i] == PN_BRINE ? PnStoredByCompression(net, i) : 0;
   net->have_volume_prev = PETSC_TRUE;
   net->split_valid      = PETSC_FALSE; /* the undrained split starts again from these */
   PetscFunctionReturn(0);
@@ -532,7 +537,7 @@ PetscErrorCode PnNetworkComputeForcesFrom(PnNetwork net, const double *pressure,
 PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky)
 {
   PnBCType     saved_type[PN_NSIDES];
-  double       saved_p[PN_NSIDES], *saved_pressure, *saved_volume;
+  double       saved_p[PN_NSIDES], *saved_pressure, *saved_volume, *saved_stored;
   PetscBool    saved_have = net->have_volume_prev;
   const double w = net->box[1] - net->box[0], hgt = net->box[3] - net->box[2];
 
@@ -541,9 +546,10 @@ PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky)
   PetscCheck(net->npore > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "the pack has no pores: no permeability");
   PetscCall(PetscArraycpy(saved_type, net->bc_type, PN_NSIDES));
   PetscCall(PetscArraycpy(saved_p, net->bc_pressure, PN_NSIDES));
-  PetscCall(PetscMalloc2(net->npore, &saved_pressure, net->npore, &saved_volume));
+  PetscCall(PetscMalloc3(net->npore, &saved_pressure, net->npore, &saved_volume, net->npore, &saved_stored));
   PetscCall(PetscArraycpy(saved_pressure, net->pressure, net->npore));
   PetscCall(PetscArraycpy(saved_volume, net->volume_prev, net->npore));
+  PetscCall(PetscArraycpy(saved_stored, net->stored_prev, net->npore));
   for (int dir = 0; dir < 2; dir++) {
     const PnSide in = dir ? PN_SIDE_YMIN : PN_SIDE_XMIN, out = dir ? PN_SIDE_YMAX : PN_SIDE_XMAX;
     double       q;
@@ -558,7 +564,8 @@ PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky)
   for (int s = 0; s < PN_NSIDES; s++) PetscCall(PnNetworkSetBoundary(net, (PnSide)s, saved_type[s], saved_p[s]));
   PetscCall(PetscArraycpy(net->pressure, saved_pressure, net->npore));
   PetscCall(PetscArraycpy(net->volume_prev, saved_volume, net->npore));
+  PetscCall(PetscArraycpy(net->stored_prev, saved_stored, net->npore));
   net->have_volume_prev = saved_have;
-  PetscCall(PetscFree2(saved_pressure, saved_volume));
+  PetscCall(PetscFree3(saved_pressure, saved_volume, saved_stored));
   PetscFunctionReturn(0);
 }

@@ -14,6 +14,7 @@ PetscErrorCode PnNetworkSetPhase(PnNetwork net, PetscInt pore, PnPhase phase)
   net->phase[pore] = phase;
   if (phase == PN_GAS) net->pressure[pore] = net->gas_pressure;
   net->volume_prev[pore] = net->pore_swept[pore];
+  net->stored_prev[pore] = phase == PN_BRINE ? PnStoredByCompression(net, pore) : 0;
   net->pc_age            = PN_PC_STALE; /* the operator changed */
   PetscFunctionReturn(0);
 }
@@ -137,12 +138,6 @@ static Candidate heap_pop(Heap *h)
   return top;
 }
 
-/* Brine volume pore i holds by compression at its pressure, V p / K_f. */
-static double stored_by_compression(PnNetwork net, PetscInt i)
-{
-  return net->Kf < PETSC_INFINITY ? net->pore_volume[i] * net->pressure[i] / net->Kf : 0;
-}
-
 /* The throats of every pore: those of pore i are adj[ptr[i] .. ptr[i+1]). */
 static PetscErrorCode pore_throats(PnNetwork net, PetscInt **ptr_out, PetscInt **adj_out)
 {
@@ -211,36 +206,35 @@ static PetscErrorCode push_front(PnNetwork net, const PetscInt *ptr, const Petsc
 }
 
 /* Brine dv (m^3) that pore i's bookkeeping is off by when it changes
- * phase goes to its drained brine neighbours (those whose brine reaches a
- * held side; a trapped cluster of incompressible brine could take none)
- * and held sides in equal shares: a neighbour's next transient step
- * expels (dv > 0) or takes in (dv < 0) its share; a side's share counts
- * as having left. A pore with neither keeps the error. */
-static void spread_brine(PnNetwork net, PetscInt i, double dv, const PetscInt *ptr, const PetscInt *adj, const PetscBool *drained)
+ * phase goes, in equal shares, to its drained brine neighbours (those
+ * whose brine reaches a held side) and held sides: a neighbour's next
+ * transient step expels (dv > 0) or takes in (dv < 0) its share; a side's
+ * share counts as having left. Without those, to the filling neighbours
+ * (their brine to push out changes) and, if the brine is compressible,
+ * the trapped brine neighbours (incompressible trapped brine could take
+ * none). Returns false, with nothing changed, if no neighbour can take
+ * it: the caller keeps dv in pore i. */
+static PetscBool spread_brine(PnNetwork net, PetscInt i, double dv, const PetscInt *ptr, const PetscInt *adj, const PetscBool *drained)
 {
-  PetscInt n = 0;
-  for (int pass = 0; pass < 2; pass++)
-    for (PetscInt k = ptr[i]; k < ptr[i + 1]; k++) {
-      const PnThroat *th = &net->throat[adj[k]];
-      const PetscInt  j  = th->q < 0 ? -1 : th->p == i ? th->q : th->p;
-      if (net->throat_cond[adj[k]] <= 0 || (j < 0 ? net->bc_type[-1 - th->q] != PN_BC_PRESSURE : !drained[j])) continue;
-      if (pass == 0) n++;
-      else if (j >= 0) net->volume_prev[j] += dv / n;
-      else net->brine_outflow += dv / n;
-    }
-}
-
-/* Past the throat the meniscus relaxes to the pore body's curvature (the
- * Haines jump): in 2D a circle of the body's size, radius R from its area
- * (pi R^2 = V / h), p_body = gamma cos(theta) / R, which is below the
- * throat's 2 gamma cos(theta) / w wherever the body is wider than the
- * throat. The lower capillary pressure drives the brine out and keeps
- * the meniscus from retreating at the brine's smallest fluctuation. */
-static double body_capillary_pressure(PnNetwork net, PetscInt pore)
-{
-  const double c = cos(net->cap.contact_angle), R = sqrt(PetscMax(net->pore_volume[pore], 0) / (net->h * PETSC_PI));
-  if (c <= 0) return 0;
-  return R > 0 ? net->cap.surface_tension * c / R : PETSC_MAX_REAL;
+  for (int tier = 0; tier < 2; tier++) {
+    PetscInt n = 0;
+    for (int pass = 0; pass < 2; pass++)
+      for (PetscInt k = ptr[i]; k < ptr[i + 1]; k++) {
+        const PnThroat *th = &net->throat[adj[k]];
+        const PetscInt  j  = th->q < 0 ? -1 : th->p == i ? th->q : th->p;
+        PetscBool       takes;
+        if (net->throat_cond[adj[k]] <= 0) continue;
+        if (tier == 0) takes = j < 0 ? net->bc_type[-1 - th->q] == PN_BC_PRESSURE : drained[j];
+        else takes = j >= 0 && (net->phase[j] == PN_FILLING || (net->phase[j] == PN_BRINE && net->Kf < PETSC_INFINITY)) ? PETSC_TRUE : PETSC_FALSE;
+        if (!takes) continue;
+        if (pass == 0) n++;
+        else if (j < 0) net->brine_outflow += dv / n;
+        else if (net->phase[j] == PN_FILLING) net->fill_volume[j] -= dv / n;
+        else net->volume_prev[j] += dv / n;
+      }
+    if (n) return PETSC_TRUE;
+  }
+  return PETSC_FALSE;
 }
 
 PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ninvaded)
@@ -265,16 +259,17 @@ PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ni
   while (h.n && h.c[0].p_needed <= net->gas_pressure && *ninvaded < max_entries) {
     const Candidate c = heap_pop(&h);
     const PetscInt  b = c.pore;
-    double          stored;
     if (net->phase[b] != PN_BRINE || !drained[b]) continue;
-    stored                 = stored_by_compression(net, b);
+    /* a held pore stores nothing by compression: what it stored leaves
+     * with the rest of its brine through the transient solves */
+    net->volume_prev[b] += net->stored_prev[b];
+    net->stored_prev[b]    = 0;
     net->phase[b]          = PN_FILLING;
     net->fill_volume[b]    = 0;
-    net->fill_capillary[b] = PetscMin(c.p_needed - net->pressure[b], body_capillary_pressure(net, b));
+    net->fill_capillary[b] = PetscMin(c.p_needed - net->pressure[b], PnBodyCapillaryPressure(net, b));
     net->pressure[b]       = PnFillingPressure(net, b);
     (*ninvaded)++;
     mark_drained_brine(net, ptr, adj, drained, queue); /* its brine no longer passes through it */
-    spread_brine(net, b, stored, ptr, adj, drained);   /* a held pore stores none by compression */
   }
   if (*ninvaded) net->pc_age = PN_PC_STALE;
   PetscCall(PetscFree2(ptr, adj));
@@ -311,18 +306,29 @@ PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
    * throat: the membrane retreats, the pore is brine again, and the brine
    * beyond its volume goes on to its neighbours. */
   for (PetscInt i = 0; i < net->npore; i++) {
-    double dv;
+    double    dv, fill;
+    PetscBool emptied;
     if (net->phase[i] != PN_FILLING || (net->fill_volume[i] < net->volume_prev[i] && net->fill_volume[i] >= 0)) continue;
     if (!ptr) {
       PetscCall(pore_throats(net, &ptr, &adj));
       PetscCall(PetscMalloc2(net->npore, &drained, net->npore, &queue));
     }
-    dv = net->fill_volume[i] >= net->volume_prev[i] ? net->volume_prev[i] - net->fill_volume[i]
-                                                     : -net->fill_volume[i] - stored_by_compression(net, i);
-    net->phase[i]       = net->fill_volume[i] >= net->volume_prev[i] ? PN_GAS : PN_BRINE;
+    emptied = net->fill_volume[i] >= net->volume_prev[i] ? PETSC_TRUE : PETSC_FALSE;
+    dv      = emptied ? net->volume_prev[i] - net->fill_volume[i] : -net->fill_volume[i];
+    fill    = net->fill_volume[i];
+    net->phase[i]       = emptied ? PN_GAS : PN_BRINE;
     net->fill_volume[i] = 0;
     mark_drained_brine(net, ptr, adj, drained, queue);
-    spread_brine(net, i, dv, ptr, adj, drained);
+    if (dv != 0 && !spread_brine(net, i, dv, ptr, adj, drained)) {
+      if (emptied) {
+        /* no neighbour can give back what it pushed out too much: it
+         * stays filling, owing that brine, until one can */
+        net->phase[i]       = PN_FILLING;
+        net->fill_volume[i] = fill;
+        continue;
+      }
+      net->volume_prev[i] += dv; /* brine again: its own next step expels the excess */
+    }
     changed = PETSC_TRUE;
   }
   PetscCall(PetscFree2(ptr, adj));
@@ -341,7 +347,7 @@ PetscErrorCode PnNetworkGetBrineVolume(PnNetwork net, double *volume, double *ou
   PetscFunctionBeginUser;
   *volume = 0;
   for (PetscInt i = 0; net->setup && i < net->npore; i++) {
-    if (net->phase[i] == PN_BRINE) *volume += net->volume_prev[i] + stored_by_compression(net, i);
+    if (net->phase[i] == PN_BRINE) *volume += net->volume_prev[i] + net->stored_prev[i];
     else if (net->phase[i] == PN_FILLING) *volume += net->volume_prev[i] - net->fill_volume[i];
   }
   *outflow = net->brine_outflow;

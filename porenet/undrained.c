@@ -155,8 +155,10 @@ PetscErrorCode PnNetworkCommitUndrained(PnNetwork net)
   PetscFunctionBeginUser;
   if (!net->split_valid) PetscFunctionReturn(0);
   for (PetscInt i = 0; i < net->npore; i++) {
+    /* the brine held as the split left it: moved by dV, compressed to its pressure */
     net->pressure[i] = net->split_p[i];
     net->volume_prev[i] += net->split_dV[i];
+    if (net->phase[i] == PN_BRINE) net->stored_prev[i] = PnStoredByCompression(net, i);
   }
   net->brine_outflow += net->split_outflow;
   net->split_valid = PETSC_FALSE;

@@ -31,7 +31,8 @@ int main(int argc, char **argv)
   PnPack         pack;
   PnNetwork      net;
   PnDisk        *moved;
-  double        *f, *velocity, jitter = 1e-4, t_build, t_update, t_geom, t_asm, t_solve, t_forces, t_step, dt = 1e-6;
+  double        *f, *velocity, jitter = 1e-4, t_build, t_step, dt = 1e-6;
+  double         t_update = 0, t_geom = 0, t_asm = 0, t_solve = 0, t_forces = 0; /* event times when the timed steps start */
   PetscLogDouble mem, w0, w1;
   gsl_rng       *rng;
 
@@ -48,6 +49,7 @@ int main(int argc, char **argv)
                                sizeof(motion), NULL));
   PetscOptionsEnd();
   PetscCheck(pack_path[0], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "give -bench_pack FILE");
+  PetscCheck(steps >= 1 && warmup >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-bench_steps %" PetscInt_FMT " must be >= 1 and -bench_warmup %" PetscInt_FMT " >= 0", steps, warmup);
   PetscCall(PetscStrcmp(motion, "drift", &drift));
   {
     PetscBool jitter_motion;

@@ -207,7 +207,7 @@ static void parameters_after_setup(void **state)
 
 /* Transient flow with the volume-change source: a pack squeezed slowly
  * toward its drained top. Per step, brine mass balances:
- *   sum_i [ (V_i/K)(p_i - p_i^n) + (V_i - V_i^n) ] / dt = inflow through ymax
+ *   sum_i [ (V_i p_i - V_i^n p_i^n) / K + (V_i - V_i^n) ] / dt = inflow through ymax
  * up to the solve's residual, |sum r_i| <= sqrt(n) rtol ||b||. */
 static void transient_mass_balance(void **state)
 {
@@ -215,10 +215,10 @@ static void transient_mass_balance(void **state)
   PnPack       pack;
   PnNetwork    net;
   PnDisk      *moved;
-  double      *p_old, *v_old;
+  double      *p_old, *v_old, *c_old;
   (void)state;
   OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 31, 0.02, &pack));
-  OK(PetscMalloc3(pack.n, &moved, 2 * pack.n, &p_old, 2 * pack.n, &v_old));
+  OK(PetscMalloc4(pack.n, &moved, 2 * pack.n, &p_old, 2 * pack.n, &v_old, 2 * pack.n, &c_old));
   net = network_on(&pack);
   OK(PnNetworkSetBoundary(net, PN_SIDE_YMAX, PN_BC_PRESSURE, 0));
   OK(PnNetworkSetUp(net));
@@ -228,10 +228,12 @@ static void transient_mass_balance(void **state)
     for (PetscInt i = 0; i < pack.n; i++) moved[i] = (PnDisk){pack.disk[i].x, pack.box[3] - (pack.box[3] - pack.disk[i].y) * squeeze, pack.disk[i].r};
     OK(PetscArraycpy(p_old, net->pressure, net->npore));
     OK(PetscArraycpy(v_old, net->pore_swept, net->npore));
+    OK(PetscArraycpy(c_old, net->pore_volume, net->npore));
     OK(PnNetworkUpdate(net, moved, NULL));
     assert_true(net->pore_origin == NULL); /* same pores: p_old and v_old apply */
     OK(PnNetworkSolveTransient(net, dt));
-    for (PetscInt i = 0; i < net->npore; i++) storage += (net->pore_volume[i] / K * (net->pressure[i] - p_old[i]) + net->pore_swept[i] - v_old[i]) / dt;
+    /* the brine held, V (1 + p / K_f), changes by what flows in */
+    for (PetscInt i = 0; i < net->npore; i++) storage += ((net->pore_volume[i] * net->pressure[i] - c_old[i] * p_old[i]) / K + net->pore_swept[i] - v_old[i]) / dt;
     OK(PnNetworkGetBoundaryInflow(net, PN_SIDE_YMAX, &inflow));
     /* ||b|| in SI: the system is solved scaled by its largest diagonal */
     OK(VecNorm(net->rhs, NORM_2, &bnorm));
@@ -254,7 +256,7 @@ static void transient_mass_balance(void **state)
     assert_true(fabs(storage) > 0);
     assert_true(fabs(storage - inflow) <= sqrt((double)net->npore) * rtol * bnorm);
   }
-  OK(PetscFree3(moved, p_old, v_old));
+  OK(PetscFree4(moved, p_old, v_old, c_old));
   OK(PnNetworkDestroy(&net));
   OK(PnPackFree(&pack));
 }

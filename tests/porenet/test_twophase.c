@@ -414,6 +414,86 @@ static void invade_step(PnNetwork net, const PnDisk *d0, int k, PnDisk *d)
   OK(PnNetworkSolveTransient(net, 1e-4));
 }
 
+/* Remeshing keeps the brine: while the disks stir and cells flip, with
+ * gas and filling pores among the flipped ones, the brine in the network
+ * plus what has left it stays what it was, to the solver's tolerance (the
+ * stirring squeezes trapped brine to pressures of order K_f, so the
+ * storage term's form matters too). */
+static void remeshing_conserves_brine(void **state)
+{
+  PnNetwork net = random_network(500, 4, 0, NULL);
+  PnDisk   *d0, *d;
+  double    W0, O0, W, O, V, worst = 0;
+  PetscInt  flips = 0, mixed = 0;
+  (void)state;
+  OK(PetscMalloc2(net->ngrain, &d0, net->ngrain, &d));
+  OK(PetscArraycpy(d0, net->grain, net->ngrain));
+  OK(KSPSetTolerances(net->ksp, 1e-12, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
+  OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
+  OK(PnNetworkSetGasPressure(net, 5e4));
+  OK(PnNetworkGetBrineVolume(net, &W0, &O0));
+  for (int k = 1; k <= 60; k++) {
+    PnUpdateInfo info;
+    PetscInt     n;
+    stirred_disks(d0, net->ngrain, k, d);
+    OK(PnNetworkUpdate(net, d, &info));
+    flips += info.flips;
+    if (info.pores_new && count_phase(net, PN_BRINE) < net->npore) mixed++;
+    OK(PnNetworkInvade(net, PETSC_MAX_INT, &n));
+    OK(PnNetworkSolveTransient(net, 1e-4));
+    OK(PnNetworkGetBrineVolume(net, &W, &O));
+    OK(PnNetworkGetGasVolume(net, &V));
+    worst = PetscMax(worst, PetscAbsReal(W + O - W0 - O0) / V);
+  }
+  print_message("60 stirred steps, %" PetscInt_FMT " flips, %" PetscInt_FMT " pores gas or filling: brine in + out changed by at most %.2e of the gas volume\n", flips,
+                net->npore - count_phase(net, PN_BRINE), worst);
+  assert_true(flips > 0 && mixed > 0);
+  assert_true(worst < 1e-6); /* as for invasion without motion, above */
+  OK(PetscFree2(d0, d));
+  OK(PnNetworkDestroy(&net));
+}
+
+/* A retriangulation keeps the brine too: disks jumping by a fifth of a
+ * radius (too far for flips) around gas and filling pores, five times;
+ * the brine held plus what has left changes by round-off in each update. */
+static void retriangulation_conserves_brine(void **state)
+{
+  PnNetwork net = random_network(500, 4, 0, NULL);
+  PnDisk   *d0, *d;
+  PetscInt  rebuilt = 0;
+  double    worst   = 0;
+  (void)state;
+  OK(PetscMalloc2(net->ngrain, &d0, net->ngrain, &d));
+  OK(PetscArraycpy(d0, net->grain, net->ngrain));
+  OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
+  OK(PnNetworkSetGasPressure(net, 5e4));
+  for (int k = 1; k <= 10; k++) invade_step(net, d0, k, d);
+  for (int jump = 1; jump <= 5; jump++) {
+    PnUpdateInfo info;
+    PetscInt     n;
+    double       W0, O0, W, O;
+    for (PetscInt i = 0; i < net->ngrain; i++) {
+      const double a = 2.4 * i + jump;
+      d[i]           = (PnDisk){d0[i].x + 0.2 * d0[i].r * cos(a), d0[i].y + 0.2 * d0[i].r * sin(a), d0[i].r};
+      d[i].x         = PetscMin(net->box[1], PetscMax(net->box[0], d[i].x));
+      d[i].y         = PetscMin(net->box[3], PetscMax(net->box[2], d[i].y));
+    }
+    OK(PnNetworkGetBrineVolume(net, &W0, &O0));
+    OK(PnNetworkUpdate(net, d, &info));
+    OK(PnNetworkGetBrineVolume(net, &W, &O));
+    rebuilt += info.retriangulated;
+    worst = PetscMax(worst, PetscAbsReal(W + O - W0 - O0) / (W0 + O0));
+    OK(PnNetworkInvade(net, PETSC_MAX_INT, &n));
+    OK(PnNetworkSolveTransient(net, 1e-4));
+  }
+  print_message("5 jumps of r/5, %" PetscInt_FMT " retriangulated, %" PetscInt_FMT " pores gas or filling: brine held changed by at most %.2e of itself\n", rebuilt,
+                net->npore - count_phase(net, PN_BRINE), worst);
+  assert_true(rebuilt > 0);
+  assert_true(worst < 1e-12);
+  OK(PetscFree2(d0, d));
+  OK(PnNetworkDestroy(&net));
+}
+
 /* A network restored from a checkpoint continues exactly as the one that
  * wrote it: same pores in the same order, the same pressures and phases
  * to the last bit, while the disks move and the gas invades. */
@@ -475,6 +555,8 @@ int main(int argc, char **argv)
     cmocka_unit_test(invasion_percolation_order),
     cmocka_unit_test(ideal_gas_fills_what_it_holds),
     cmocka_unit_test(invasion_conserves_brine),
+    cmocka_unit_test(remeshing_conserves_brine),
+    cmocka_unit_test(retriangulation_conserves_brine),
     cmocka_unit_test(checkpoint_continues_identically),
   };
   return RUN(tests);
