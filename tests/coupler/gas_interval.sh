@@ -2,8 +2,8 @@
 # The invaded pattern's statistics converge with the coupling interval:
 # the gas-fracture case (cases/gas_fracture, coupled every 5 DEM steps) at
 # 2 and 5 steps must invade the same number of pores and break the same
-# number of bonds within 10 % (measured: the same 37 pores and 123 bonds;
-# up to 40 steps the same 37 pores and 123 to 134 bonds, cases/gas_speed).
+# number of bonds within 10 % (measured: 36 and 37 pores, 123 bonds each;
+# up to 40 steps 36 or 37 pores and 123 to 134 bonds, cases/gas_speed).
 set -eu
 dempore=$1
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
