@@ -238,8 +238,12 @@ static PetscErrorCode Run(void)
     PetscCall(Trial(s, &o, &prev, PetscMin(next, hi), &hi, &trial));
     PetscCall(PqsSolverSave(s));
     for (;;) {
+      /* a trial still wider than c_tol that jumps is undone: it may stop
+       * as soon as it has */
+      const PetscBool coarse = trial - prev.curvature > o.c_tol * trial ? PETSC_TRUE : PETSC_FALSE;
+      PetscCall(PqsSolverSetStop(s, coarse ? prev.sw - o.sw_jump : -PETSC_INFINITY));
       PetscCall(PqsSolverStep(s, trial, o.guess, &info));
-      if (!Jumped(&o, &prev, info.sw, info.percolated) || trial - prev.curvature <= o.c_tol * trial) break;
+      if (!Jumped(&o, &prev, info.sw, info.percolated) || !coarse) break;
       hi = trial;
       PetscCall(PqsSolverRestore(s));
       trial = 0.5 * (prev.curvature + trial);

@@ -94,7 +94,7 @@ typedef struct _p_PqsSolver *PqsSolver;
 
 typedef struct {
   double    curvature, sw;
-  PetscBool percolated, converged;
+  PetscBool percolated, converged, stopped; /* stopped: drained below the stop (PqsSolverSetStop) */
   PetscInt  iterations, moved;
   double    residual, seconds;
 } PqsStepInfo;
@@ -114,6 +114,11 @@ PetscErrorCode PqsSolverMinGap(PqsSolver s, double *gap, PetscInt *i, PetscInt *
 /* Converge at curvature c (and then move grains and re-converge if
  * ckin > 0). use_guess: start from the geometric drainage estimate. */
 PetscErrorCode PqsSolverStep(PqsSolver s, double c, PetscBool use_guess, PqsStepInfo *info);
+/* A relaxation whose saturation falls below sw_stop, from above it, stops
+ * there unconverged, without moving grains (a trial the caller will undo
+ * either way: a flood costs its first 5 % instead of its whole
+ * relaxation). -PETSC_INFINITY: never (the default). */
+PetscErrorCode PqsSolverSetStop(PqsSolver s, double sw_stop);
 /* Relax at curvature c from the current phi without guess, trapping
  * update or grain motion (used by Step and by tests). */
 PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info);

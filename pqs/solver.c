@@ -13,6 +13,7 @@ struct _p_PqsSolver {
   PetscInt  n;
   PnDisk   *disk, *disk0, *disk_save; /* current, initial, saved */
   double    cap;                      /* psi is exact down to -cap */
+  double    sw_stop;                  /* PqsSolverSetStop */
   double   *phi, *psi, *phi0, *rate, *edt, *work;
   double   *phi_save, *psi_save;
   PetscInt *near, *near_save, *band, nband, *stack, *iwork, *comp, *uf;
@@ -82,6 +83,7 @@ PetscErrorCode PqsSolverCreate(const PnPack *pack, const double box[4], double d
                "grid spacing %g is too coarse for disk %" PetscInt_FMT " of radius %g: need at least 2 cells per radius (dx <= %g)", dx, i + 1, d->r, d->r / 2);
   }
   PetscCall(PetscNew(&s));
+  s->sw_stop = -PETSC_INFINITY;
   s->p = *p;
   g    = &s->g;
   /* cells fit the inlet-outlet axis exactly; the other axis is rounded up
@@ -402,11 +404,13 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
   const double dt = s->p.cfl * PetscMin(dx * dx / (4 * b), a > 0 ? 0.5 * dx / a : INFINITY);
   double       sw_last, res = INFINITY, drift = 0;
   PetscInt     it, calm = 0;
+  PetscBool    may_stop;
 
   PetscFunctionBeginUser;
   PetscCall(Reinitialise(s));
   PetscCall(PqsSolverSaturation(s, &sw_last, NULL));
-  info->converged = PETSC_FALSE;
+  info->converged = info->stopped = PETSC_FALSE;
+  may_stop        = sw_last >= s->sw_stop ? PETSC_TRUE : PETSC_FALSE;
   for (it = 1; it <= s->p.max_it; it++) {
     const PetscBool check = (PetscBool)(it % s->p.check_every == 0);
     double          r     = 0;
@@ -441,6 +445,10 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
       sw_last = sw;
       if (calm >= 2) {
         info->converged = PETSC_TRUE;
+        break;
+      }
+      if (may_stop && sw < s->sw_stop) {
+        info->stopped = PETSC_TRUE;
         break;
       }
     }
@@ -667,7 +675,7 @@ PetscErrorCode PqsSolverStep(PqsSolver s, double c, PetscBool use_guess, PqsStep
   PetscCall(PqsSolverUpdateTrapping(s));
   if (use_guess) PetscCall(Guess(s, c));
   PetscCall(PqsSolverRelax(s, c, info));
-  if (s->p.ckin > 0) {
+  if (s->p.ckin > 0 && !info->stopped) {
     PetscCall(MoveGrains(s, &info->moved));
     if (info->moved) {
       PqsStepInfo again;
@@ -683,6 +691,13 @@ PetscErrorCode PqsSolverStep(PqsSolver s, double c, PetscBool use_guess, PqsStep
   PetscCall(PqsSolverPercolated(s, &info->percolated));
   PetscCall(PetscTime(&t1));
   info->seconds = t1 - t0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PqsSolverSetStop(PqsSolver s, double sw_stop)
+{
+  PetscFunctionBeginUser;
+  s->sw_stop = sw_stop;
   PetscFunctionReturn(0);
 }
 

@@ -31,6 +31,6 @@ add_test(NAME pqs_grid_too_coarse COMMAND sh ${CHECK} coarse ${PQS_EXE})
 add_test(NAME pqs_unknown_option COMMAND sh ${CHECK} unknown ${PQS_EXE})
 add_test(NAME pqs_help COMMAND sh ${CHECK} help ${PQS_EXE})
 add_test(NAME pqs_throat_convergence COMMAND sh ${CHECK} convergence ${PQS_EXE})
-# about 55 s, and it FAILS today (percolation 6.44 for 6.667, -3.3 %): see pqs/README.md
+# about 13 s, and it FAILS today (percolation 6.44 for 6.667, -3.3 %): see pqs/README.md
 add_test(NAME pqs_lattice_overshoot_edge COMMAND sh ${CHECK} lattice ${PQS_EXE})
 set_tests_properties(pqs_throat_convergence pqs_lattice_overshoot_edge PROPERTIES LABELS long TIMEOUT 3600)
