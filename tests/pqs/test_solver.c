@@ -1,6 +1,7 @@
 /* Trapping: a NW blob cut off from the inlet and a wetting pocket cut off
  * from the outlet keep their cells while the rest relaxes at a curvature
- * that would make a free blob grow and a free pocket drain. */
+ * that would make a free blob grow and a free pocket drain. Also the stop
+ * of a flooding relaxation, and the HDF5 output. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -109,6 +110,35 @@ static void test_free_blob_grows(void **state)
   PqsSolverDestroy(&s);
 }
 
+/* A relaxation told to stop below a saturation (a refinement trial the
+ * caller will undo) stops there, unconverged, earlier than the flood it
+ * would relax to; one that starts below it relaxes to the end. The throat
+ * (2/g = 6.67) floods at C = 9 from the inlet. */
+static void test_stop_on_flood(void **state)
+{
+  PqsSolver   s = make();
+  PqsStepInfo full, stopped, below;
+  double      sw0;
+  (void)state;
+  assert_int_equal(PqsSolverSaturation(s, &sw0, NULL), 0);
+  assert_int_equal(PqsSolverSave(s), 0);
+  assert_int_equal(PqsSolverStep(s, 9, PETSC_FALSE, &full), 0);
+  assert_true(full.converged && !full.stopped && full.sw < sw0 - 0.2);
+  assert_int_equal(PqsSolverRestore(s), 0);
+  assert_int_equal(PqsSolverSetStop(s, sw0 - 0.05), 0);
+  assert_int_equal(PqsSolverStep(s, 9, PETSC_FALSE, &stopped), 0);
+  print_message("flood at C = 9 from Sw %.4f: %.4f after %d steps; stopped below %.4f at %.4f after %d\n", sw0, full.sw, (int)full.iterations, sw0 - 0.05,
+                stopped.sw, (int)stopped.iterations);
+  assert_true(stopped.stopped && !stopped.converged);
+  assert_true(stopped.sw < sw0 - 0.05 && stopped.sw > full.sw);
+  assert_true(stopped.iterations < full.iterations);
+  assert_int_equal(PqsSolverRestore(s), 0);
+  assert_int_equal(PqsSolverSetStop(s, sw0 + 0.01), 0); /* the start is below it already */
+  assert_int_equal(PqsSolverStep(s, 9, PETSC_FALSE, &below), 0);
+  assert_true(below.converged && !below.stopped && below.sw == full.sw);
+  PqsSolverDestroy(&s);
+}
+
 /* HDF5 output: what is read back from step_0000 is the solver's state,
  * bit for bit (doubles are stored as doubles), with the step's curvature. */
 static void test_hdf5_roundtrip(void **state)
@@ -160,6 +190,7 @@ int main(int argc, char **argv)
     cmocka_unit_test(test_trapped_nw_blob),
     cmocka_unit_test(test_trapped_wetting_pocket),
     cmocka_unit_test(test_free_blob_grows),
+    cmocka_unit_test(test_stop_on_flood),
     cmocka_unit_test(test_hdf5_roundtrip),
   };
   int rc;
