@@ -116,8 +116,8 @@ PetscErrorCode PqsSolverMinGap(PqsSolver s, double *gap, PetscInt *i, PetscInt *
 PetscErrorCode PqsSolverStep(PqsSolver s, double c, PetscBool use_guess, PqsStepInfo *info);
 /* A relaxation whose saturation falls below sw_stop, from above it, stops
  * there unconverged, without moving grains (a trial the caller will undo
- * either way: a flood costs its first 5 % instead of its whole
- * relaxation). -PETSC_INFINITY: never (the default). */
+ * either way: a flood then costs the relaxation down to sw_stop instead
+ * of all of it). -PETSC_INFINITY: never (the default). */
 PetscErrorCode PqsSolverSetStop(PqsSolver s, double sw_stop);
 /* Relax at curvature c from the current phi without guess, trapping
  * update or grain motion (used by Step and by tests). */
