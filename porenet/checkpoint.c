@@ -129,13 +129,16 @@ PetscErrorCode PnNetworkSetUpFromCheckpoint(PnNetwork net, hid_t g)
   n = (size_t)net->npore;
   PetscCall(PnH5ReadDataset(g, "pressure", H5T_NATIVE_DOUBLE, n, net->pressure));
   PetscCall(PnH5ReadDataset(g, "volume_prev", H5T_NATIVE_DOUBLE, n, net->volume_prev));
-  PetscCall(PnH5ReadDataset(g, "stored_prev", H5T_NATIVE_DOUBLE, n, net->stored_prev));
   PetscCall(PnH5ReadDataset(g, "fill_volume", H5T_NATIVE_DOUBLE, n, net->fill_volume));
   PetscCall(PnH5ReadDataset(g, "fill_capillary", H5T_NATIVE_DOUBLE, n, net->fill_capillary));
   PetscCall(PetscMalloc1(n + 1, &phase));
   PetscCall(PnH5ReadDataset(g, "phase", H5T_NATIVE_INT, n, phase));
   for (size_t i = 0; i < n; i++) net->phase[i] = (PnPhase)phase[i];
   PetscCall(PetscFree(phase));
+  /* written before the storage was kept apart: what the pressures store */
+  if (H5Lexists(g, "stored_prev", H5P_DEFAULT) > 0) PetscCall(PnH5ReadDataset(g, "stored_prev", H5T_NATIVE_DOUBLE, n, net->stored_prev));
+  else
+    for (size_t i = 0; i < n; i++) net->stored_prev[i] = net->phase[i] == PN_BRINE ? PnStoredByCompression(net, (PetscInt)i) : 0;
   {
     double have;
     PetscCall(PnH5ReadScalarAttribute(g, "gas_pressure", &net->gas_pressure));

@@ -597,8 +597,8 @@ static PetscBool same_cell(const PetscInt *a, const PetscInt *b, PetscInt m)
  * and the rest are brine; B is shared by the room each leaves for brine.
  * So a remeshed region keeps its brine, has its gas where the gas was, and
  * its brine takes up the region's change of volume as a brine region does.
- * Without room for brine the last pore holds it, filling. p_brine >= 0 replaces the pressure of the brine pores;
- * pick is sorted. */
+ * Without room for brine the last pore holds it, filling. p_brine, if
+ * given, replaces the pressure of the brine pores; pick is sorted. */
 typedef struct {
   double   key;
   PetscInt pore;
@@ -626,13 +626,13 @@ static void held_by(PnPhase phase, double volume_prev, double stored_prev, doubl
 {
   if (phase == PN_BRINE) *brine += volume_prev + stored_prev;
   else if (phase == PN_FILLING) {
-    *brine += volume_prev - fill_volume;
+    *brine += volume_prev + stored_prev - fill_volume;
     *gas += fill_volume;
   } else *gas += volume_prev;
 }
 
-static void share_brine(PnNetwork net, Pick *pick, PetscInt n, double G, double B, double p_brine, PnPhase *phase, double *p, double *v, double *stored, double *fill_v,
-                        double *fill_e)
+static void share_brine(PnNetwork net, Pick *pick, PetscInt n, double G, double B, const double *p_brine, PnPhase *phase, double *p, double *v, double *stored,
+                        double *fill_v, double *fill_e)
 {
   double   gas = G, space = 0; /* the room left for brine */
   PetscInt filling = -1, first_brine = -1;
@@ -654,7 +654,7 @@ static void share_brine(PnNetwork net, Pick *pick, PetscInt n, double G, double 
       filling = i;
     } else {
       phase[i] = PN_BRINE;
-      if (p_brine >= 0) p[i] = p_brine;
+      if (p_brine) p[i] = *p_brine;
       if (first_brine < 0) first_brine = i;
       space += PetscMax(V, 0);
     }
@@ -667,8 +667,11 @@ static void share_brine(PnNetwork net, Pick *pick, PetscInt n, double G, double 
       if (phase[i] == PN_BRINE) v[i] = B * PetscMax(net->pore_swept[i], 0) / space;
       else if (i == filling) fill_v[i] = net->pore_swept[i] - B * (net->pore_swept[i] - fill_v[i]) / space;
     }
-  } else if (first_brine >= 0) v[first_brine] = B;
-  else set_filling(net, pick[n - 1].pore, net->pore_swept[pick[n - 1].pore] - B, phase, p, fill_v, fill_e);
+  } else if (first_brine >= 0) {
+    for (PetscInt k = 0; k < n; k++)
+      if (phase[pick[k].pore] == PN_BRINE) v[pick[k].pore] = 0;
+    v[first_brine] = B;
+  } else if (B != 0) set_filling(net, pick[n - 1].pore, net->pore_swept[pick[n - 1].pore] - B, phase, p, fill_v, fill_e);
 }
 
 /* Pores gone with none new in their place (a thin hull cell peeled, cells
@@ -783,7 +786,7 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
     for (PetscInt i = 0; i < net->npore; i++)
       if (net->pore_origin[i] < 0) pick[npick++] = (Pick){gas_share[i], i};
     if (npick == 0) PetscCall(brine_to_neighbours(net, old_npore, old_ptr, old_grain, used, gone_brine, phase, v));
-    else if (gone_gas > 0) share_brine(net, pick, npick, gone_gas, gone_brine, -1, phase, p, v, stored, fill_v, fill_e);
+    else if (gone_gas > 0) share_brine(net, pick, npick, gone_gas, gone_brine, NULL, phase, p, v, stored, fill_v, fill_e);
     else {
       /* a brine region: its pores pool what it held in proportion to their volumes */
       double now = 0;
@@ -880,9 +883,11 @@ static PetscErrorCode carry_state_flips(PnNetwork net, PetscInt nflips, const Pe
   for (PetscInt i = 0; i < net->npore; i++) net->pore_origin[i] = i;
   for (PetscInt c = 0; c < nslot; c++) {
     const double *g = &sum[NSUM * c];
-    if (g[NONBRINE] > 0)
-      share_brine(net, &pick[(PetscInt)g[FIRST]], (PetscInt)g[COUNT], g[GAS], g[HELD], g[VOLUME] > 0 ? g[VOLUME_P] / g[VOLUME] : -1, net->phase, net->pressure, net->volume_prev, net->stored_prev,
-                  net->fill_volume, net->fill_capillary);
+    if (g[NONBRINE] > 0) {
+      const double p_brine = g[VOLUME] > 0 ? g[VOLUME_P] / g[VOLUME] : 0;
+      share_brine(net, &pick[(PetscInt)g[FIRST]], (PetscInt)g[COUNT], g[GAS], g[HELD], g[VOLUME] > 0 ? &p_brine : NULL, net->phase, net->pressure, net->volume_prev,
+                  net->stored_prev, net->fill_volume, net->fill_capillary);
+    }
   }
   for (PetscInt m = 0; m < nmember; m++) {
     const PetscInt x = member[m];

@@ -446,7 +446,8 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));
   PetscCall(VecRestoreArray(net->x, &x));
   PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
-  for (PetscInt i = 0; i < net->npore; i++) net->stored_prev[i] = net->phase[i] == PN_BRINE ? PnStoredByCompression(net, i) : 0;
+  for (PetscInt i = 0; i < net->npore; i++)
+    if (net->phase[i] != PN_FILLING) net->stored_prev[i] = net->phase[i] == PN_BRINE ? PnStoredByCompression(net, i) : 0; /* a filling pore keeps its share */
   net->have_volume_prev = PETSC_TRUE;
   net->split_valid      = PETSC_FALSE; /* the undrained split starts again from these */
   PetscFunctionReturn(0);

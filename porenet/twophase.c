@@ -260,10 +260,9 @@ PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ni
     const Candidate c = heap_pop(&h);
     const PetscInt  b = c.pore;
     if (net->phase[b] != PN_BRINE || !drained[b]) continue;
-    /* a held pore stores nothing by compression: what it stored leaves
-     * with the rest of its brine through the transient solves */
-    net->volume_prev[b] += net->stored_prev[b];
-    net->stored_prev[b]    = 0;
+    /* it keeps what compression stored in it (stored_prev) until it
+     * empties, apart from the flow that fill_volume counts: a slow first
+     * outflow is then no retreat */
     net->phase[b]          = PN_FILLING;
     net->fill_volume[b]    = 0;
     net->fill_capillary[b] = PetscMin(c.p_needed - net->pressure[b], PnBodyCapillaryPressure(net, b));
@@ -314,7 +313,9 @@ PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
       PetscCall(PetscMalloc2(net->npore, &drained, net->npore, &queue));
     }
     emptied = net->fill_volume[i] >= net->volume_prev[i] ? PETSC_TRUE : PETSC_FALSE;
-    dv      = emptied ? net->volume_prev[i] - net->fill_volume[i] : -net->fill_volume[i];
+    /* emptied: what is left, its compression's share included; pushed
+     * back: the brine beyond its volume (it keeps its stored share) */
+    dv = emptied ? net->volume_prev[i] + net->stored_prev[i] - net->fill_volume[i] : -net->fill_volume[i];
     fill    = net->fill_volume[i];
     net->phase[i]       = emptied ? PN_GAS : PN_BRINE;
     net->fill_volume[i] = 0;
@@ -329,6 +330,7 @@ PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
       }
       net->volume_prev[i] += dv; /* brine again: its own next step expels the excess */
     }
+    if (emptied) net->stored_prev[i] = 0;
     changed = PETSC_TRUE;
   }
   PetscCall(PetscFree2(ptr, adj));
@@ -348,7 +350,7 @@ PetscErrorCode PnNetworkGetBrineVolume(PnNetwork net, double *volume, double *ou
   *volume = 0;
   for (PetscInt i = 0; net->setup && i < net->npore; i++) {
     if (net->phase[i] == PN_BRINE) *volume += net->volume_prev[i] + net->stored_prev[i];
-    else if (net->phase[i] == PN_FILLING) *volume += net->volume_prev[i] - net->fill_volume[i];
+    else if (net->phase[i] == PN_FILLING) *volume += net->volume_prev[i] + net->stored_prev[i] - net->fill_volume[i];
   }
   *outflow = net->brine_outflow;
   PetscFunctionReturn(0);

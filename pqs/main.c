@@ -243,7 +243,7 @@ static PetscErrorCode Run(void)
       const PetscBool coarse = trial - prev.curvature > o.c_tol * trial ? PETSC_TRUE : PETSC_FALSE;
       PetscCall(PqsSolverSetStop(s, coarse ? prev.sw - o.sw_jump : -PETSC_INFINITY));
       PetscCall(PqsSolverStep(s, trial, o.guess, &info));
-      if (!Jumped(&o, &prev, info.sw, info.percolated) || !coarse) break;
+      if (!coarse || (!info.stopped && !Jumped(&o, &prev, info.sw, info.percolated))) break;
       hi = trial;
       PetscCall(PqsSolverRestore(s));
       trial = 0.5 * (prev.curvature + trial);

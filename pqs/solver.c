@@ -685,6 +685,7 @@ PetscErrorCode PqsSolverStep(PqsSolver s, double c, PetscBool use_guess, PqsStep
       info->iterations += again.iterations;
       info->residual  = again.residual;
       info->converged = again.converged;
+      info->stopped   = again.stopped;
     }
   }
   PetscCall(PqsSolverSaturation(s, &info->sw, NULL));
