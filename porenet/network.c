@@ -620,15 +620,12 @@ static void set_filling(PnNetwork net, PetscInt i, double fill, PnPhase *phase, 
   p[i]      = net->gas_pressure - fill_e[i];
 }
 
-/* Adds what an old pore held to the gas and brine (brine as volume at zero
- * pressure) of the region it is remeshed into. */
-static void held_by(PnPhase phase, double volume_prev, double stored_prev, double fill_volume, double *gas, double *brine)
+/* Adds what pore i (of the network's present state) holds to the gas and
+ * brine of the region it is remeshed into. */
+static void held_by(PnNetwork net, PetscInt i, double *gas, double *brine)
 {
-  if (phase == PN_BRINE) *brine += volume_prev + stored_prev;
-  else if (phase == PN_FILLING) {
-    *brine += volume_prev + stored_prev - fill_volume;
-    *gas += fill_volume;
-  } else *gas += volume_prev;
+  *brine += PnBrineHeld(net, i);
+  *gas += net->phase[i] == PN_GAS ? net->volume_prev[i] : net->phase[i] == PN_FILLING ? net->fill_volume[i] : 0;
 }
 
 static void share_brine(PnNetwork net, Pick *pick, PetscInt n, double G, double B, const double *p_brine, PnPhase *phase, double *p, double *v, double *stored,
@@ -781,7 +778,7 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
     for (PetscInt q = 0; q < old_npore; q++)
       if (!used[q]) {
         info->pores_gone++;
-        held_by(old_phase[q], old_v[q], net->stored_prev[q], net->fill_volume[q], &gone_gas, &gone_brine);
+        held_by(net, q, &gone_gas, &gone_brine); /* the old state is still the network's */
       }
     for (PetscInt i = 0; i < net->npore; i++)
       if (net->pore_origin[i] < 0) pick[npick++] = (Pick){gas_share[i], i};
@@ -861,7 +858,7 @@ static PetscErrorCode carry_state_flips(PnNetwork net, PetscInt nflips, const Pe
     }
     g[NEW_VOLUME] += net->pore_volume[x];
     g[STORED] += net->stored_prev[x];
-    held_by(net->phase[x], net->volume_prev[x], net->stored_prev[x], net->fill_volume[x], &g[GAS], &g[HELD]);
+    held_by(net, x, &g[GAS], &g[HELD]);
     g[NONBRINE] += net->phase[x] != PN_BRINE;
     g[COUNT] += 1;
     member[nmember++] = x;

@@ -165,6 +165,14 @@ static inline double PnStoredByCompression(const PnNetwork net, PetscInt i)
   return net->Kf < PETSC_INFINITY ? net->pore_volume[i] * net->pressure[i] / net->Kf : 0;
 }
 
+/* The brine pore i holds, as volume at zero pressure: all of a brine
+ * pore, what a filling pore has not pushed out yet, none of a gas pore. */
+static inline double PnBrineHeld(const PnNetwork net, PetscInt i)
+{
+  if (net->phase[i] == PN_GAS) return 0;
+  return net->volume_prev[i] + net->stored_prev[i] - (net->phase[i] == PN_FILLING ? net->fill_volume[i] : 0);
+}
+
 /* Past the throat the meniscus relaxes to the pore body's curvature (the
  * Haines jump): in 2D a circle of the body's size, radius R from its area
  * (pi R^2 = V / h), p_body = gamma cos(theta) / R, which is below the

@@ -315,7 +315,7 @@ PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
     emptied = net->fill_volume[i] >= net->volume_prev[i] ? PETSC_TRUE : PETSC_FALSE;
     /* emptied: what is left, its compression's share included; pushed
      * back: the brine beyond its volume (it keeps its stored share) */
-    dv = emptied ? net->volume_prev[i] + net->stored_prev[i] - net->fill_volume[i] : -net->fill_volume[i];
+    dv = emptied ? PnBrineHeld(net, i) : -net->fill_volume[i];
     fill    = net->fill_volume[i];
     net->phase[i]       = emptied ? PN_GAS : PN_BRINE;
     net->fill_volume[i] = 0;
@@ -348,10 +348,7 @@ PetscErrorCode PnNetworkGetBrineVolume(PnNetwork net, double *volume, double *ou
 {
   PetscFunctionBeginUser;
   *volume = 0;
-  for (PetscInt i = 0; net->setup && i < net->npore; i++) {
-    if (net->phase[i] == PN_BRINE) *volume += net->volume_prev[i] + net->stored_prev[i];
-    else if (net->phase[i] == PN_FILLING) *volume += net->volume_prev[i] + net->stored_prev[i] - net->fill_volume[i];
-  }
+  for (PetscInt i = 0; net->setup && i < net->npore; i++) *volume += PnBrineHeld(net, i);
   *outflow = net->brine_outflow;
   PetscFunctionReturn(0);
 }
