@@ -17,6 +17,10 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(QHULL REQUIRED IMPORTED_TARGET qhull_r)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+# CHOLMOD directly (not only through PETSc) for the factor that follows
+# the matrix by rank updates: Debian's SuiteSparse ships no pkg-config file
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 enable_testing()
 add_subdirectory(porenet)

@@ -13,7 +13,7 @@ cd "$(dirname "$0")"
 packages=(
   build-essential cmake pkg-config
   petsc-dev libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
-  libgsl-dev libqhull-dev libcmocka-dev libpng-dev
+  libgsl-dev libqhull-dev libcmocka-dev libpng-dev libsuitesparse-dev
   libliggghts-dev g++
   python3-numpy python3-matplotlib python3-h5py
   # the BLAS behind PETSc's CHOLMOD factor: the reference BLAS Debian

@@ -5,6 +5,7 @@
 #include "porenet.h"
 #include "conductance.h"
 #include "entry.h"
+#include "factor.h"
 
 /* A throat between pores p and q, across the edge of grains a and b
  * (a -> b runs counter-clockwise around p). A hull throat has q < 0 and
@@ -96,11 +97,20 @@ struct _p_PnNetwork {
   PetscInt  throat_pos_size;
   PetscInt  pc_reuse_max, pc_age, pc_iterations_ref; /* pc_reuse_max: -porenet_pc_reuse, PETSC_DECIDE by default */
   PetscLogDouble pc_setup_flops, pc_solve_flops, pc_excess_flops; /* the reuse rule's costs (solve.c) */
+  PnFactor  factor;        /* -porenet_factor_updates: CG's preconditioner, followed by rank updates (factor.c) */
+  double    factor_tol;    /* -porenet_factor_update_tol */
+  PetscBool factor_requested; /* set by the options, acted on after KSPSetFromOptions */
+  PetscInt  factor_changes; /* terms the last solve brought into the factor */
+  double    matrix_scale;  /* the assembled matrix is the physical one divided by this */
   PetscInt  last_iterations;
   double    last_rnorm;
   PetscInt  nnz;
   PetscInt *cluster, *sealed; /* scratch, npore */
 };
+
+/* CG's preconditioner becomes a CHOLMOD factor followed by rank updates
+ * (-porenet_factor_updates; solve.c, factor.c). */
+PetscErrorCode PnNetworkUseFactorUpdates(PnNetwork net);
 
 /* Union-find: the root of i's set, halving the path on the way. */
 static inline PetscInt PnFindRoot(PetscInt *parent, PetscInt i)

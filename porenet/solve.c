@@ -268,6 +268,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
      * factorisation, AMG strength) see O(1) numbers. */
     double dmax = 0;
     for (PetscInt i = 0; i < net->npore; i++) dmax = PetscMax(dmax, PetscRealPart(a[net->diag_pos[i]]));
+    net->matrix_scale = dmax > 0 ? dmax : 1;
     if (dmax > 0) {
       for (PetscInt k = 0; k < net->nnz; k++) a[k] /= dmax;
       for (PetscInt i = 0; i < net->npore; i++) b[i] /= dmax;
@@ -358,8 +359,17 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     PetscCall(KSPSetReusePreconditioner(net->ksp, fresh ? PETSC_FALSE : PETSC_TRUE));
     PetscCall(PetscGetFlops(&flops_setup));
     PetscCall(KSPSetUp(net->ksp)); /* a fresh preconditioner is built here */
+    if (net->factor && fresh) PetscCall(PnFactorBuild(net->factor, net->A, net->matrix_scale));
     PetscCall(PetscGetFlops(&flops_solve));
     flops_setup = flops_solve - flops_setup;
+    if (net->factor && !fresh) {
+      /* the factor's updates are part of what reusing it costs */
+      PetscCall(PnFactorFollow(net->factor, net->A, net->matrix_scale, net->factor_tol, &net->factor_changes));
+      if (net->factor_changes < 0) {
+        fresh = PETSC_TRUE;
+        continue;
+      }
+    }
     PetscCall(VecCopy(net->guess, net->x));
     PetscCall(KSPSolve(net->ksp, net->rhs, net->x));
     PetscCall(KSPGetConvergedReason(net->ksp, &reason));
@@ -568,5 +578,30 @@ PetscErrorCode PnNetworkPermeability(PnNetwork net, double *kx, double *ky)
   PetscCall(PetscArraycpy(net->stored_prev, saved_stored, net->npore));
   net->have_volume_prev = saved_have;
   PetscCall(PetscFree3(saved_pressure, saved_volume, saved_stored));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode apply_factor(PC pc, Vec x, Vec y)
+{
+  PnNetwork net;
+
+  PetscFunctionBeginUser;
+  PetscCall(PCShellGetContext(pc, &net));
+  PetscCall(PnFactorSolve(net->factor, net->matrix_scale, x, y));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnNetworkUseFactorUpdates(PnNetwork net)
+{
+  PC pc;
+
+  PetscFunctionBeginUser;
+  if (!net->factor) PetscCall(PnFactorCreate(&net->factor));
+  PetscCall(KSPGetPC(net->ksp, &pc));
+  PetscCall(PCSetType(pc, PCSHELL));
+  PetscCall(PCShellSetContext(pc, net));
+  PetscCall(PCShellSetApply(pc, apply_factor));
+  PetscCall(PCShellSetName(pc, "porenet: CHOLMOD factor followed by rank updates"));
+  net->pc_age = PN_PC_STALE;
   PetscFunctionReturn(0);
 }

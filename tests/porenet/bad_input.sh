@@ -48,6 +48,8 @@ expect unknown-option "-porenet_thicknes" perm "$work/good.txt" -porenet_thickne
 expect unknown-ksp-option "-ksp_typo" perm "$work/good.txt" -ksp_typo 1
 expect bad-boundary "-porenet_bc_xmin" perm "$work/good.txt" -porenet_bc_xmin wet
 expect bad-model "unknown conductance model 'slot'" perm "$work/good.txt" -porenet_conductance slot
+expect factor-and-pc "drop -pc_type" perm "$work/good.txt" -porenet_factor_updates -pc_type jacobi
+expect factor-tol "-porenet_factor_update_tol 1.5 must lie between 0 and 1" perm "$work/good.txt" -porenet_factor_updates -porenet_factor_update_tol 1.5
 expect unknown-command "unknown command 'prem'" prem "$work/good.txt"
 expect gen-kind "unknown pack kind 'hexagonal'" gen hexagonal -gen_out "$work/x.txt"
 expect gen-no-out "gen_out" gen square

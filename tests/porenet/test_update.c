@@ -334,9 +334,152 @@ static void flips_repair_moderate_motion(void **state)
   OK(PnPackFree(&pack));
 }
 
+/* The factor followed by rank updates, on the matrices of one network
+ * before and after flips (a new pattern: pairs gained and lost). */
+typedef struct {
+  PnFactor f;
+  double   scale;
+} FactorContext;
+
+static PetscErrorCode apply_followed_factor(PC pc, Vec x, Vec y)
+{
+  FactorContext *ctx;
+  PetscFunctionBeginUser;
+  PetscCall(PCShellGetContext(pc, &ctx));
+  PetscCall(PnFactorSolve(ctx->f, ctx->scale, x, y));
+  PetscFunctionReturn(0);
+}
+
+/* CG iterations on A with the factor as preconditioner, from x = 0 until
+ * the natural norm of the residual, sqrt(r^T M^-1 r), has fallen by 1e-10. */
+static PetscInt cg_iterations(Mat A, FactorContext *ctx)
+{
+  KSP      ksp;
+  PC       pc;
+  Vec      x, b;
+  PetscInt its;
+  OK(MatCreateVecs(A, &x, &b));
+  OK(VecSet(b, 1.0));
+  OK(KSPCreate(PETSC_COMM_SELF, &ksp));
+  OK(KSPSetType(ksp, KSPCG));
+  OK(KSPSetNormType(ksp, KSP_NORM_NATURAL));
+  OK(KSPSetTolerances(ksp, 1e-10, 1e-300, PETSC_MAX_REAL, 1000));
+  OK(KSPSetOperators(ksp, A, A));
+  OK(KSPGetPC(ksp, &pc));
+  OK(PCSetType(pc, PCSHELL));
+  OK(PCShellSetContext(pc, ctx));
+  OK(PCShellSetApply(pc, apply_followed_factor));
+  OK(KSPSolve(ksp, b, x));
+  OK(KSPGetIterationNumber(ksp, &its));
+  OK(KSPDestroy(&ksp));
+  OK(VecDestroy(&x));
+  OK(VecDestroy(&b));
+  return its;
+}
+
+static void factor_follows_the_matrix(void **state)
+{
+  PnPack        pack;
+  PnNetwork     net;
+  PnDisk       *moved;
+  PnUpdateInfo  info;
+  Mat           A0;
+  double        scale0;
+  FactorContext ctx;
+  PetscInt      changed, its_stale, its_followed;
+  (void)state;
+  OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 29, 0.02, &pack));
+  OK(PetscMalloc1(pack.n, &moved));
+  OK(PetscOptionsSetValue(NULL, "-porenet_update_tol", "1e-12"));
+  net = network_on(&pack);
+  OK(PetscOptionsClearValue(NULL, "-porenet_update_tol"));
+  OK(PnNetworkSetBoundary(net, PN_SIDE_YMIN, PN_BC_PRESSURE, 1.0));
+  OK(PnNetworkSetUp(net));
+  OK(PnNetworkSolveTransient(net, 1e-6));
+  OK(MatDuplicate(net->A, MAT_COPY_VALUES, &A0));
+  scale0 = net->matrix_scale;
+  jitter(&pack, 3e-6, 4, moved);
+  OK(PnNetworkUpdate(net, moved, &info));
+  OK(PnNetworkSolveTransient(net, 1e-6));
+  assert_true(info.flips > 0 && !info.retriangulated);
+  ctx.scale = net->matrix_scale;
+  OK(PnFactorCreate(&ctx.f));
+  /* every term that changed at all brought in: the factor is the new
+   * matrix's, to round-off */
+  OK(PnFactorBuild(ctx.f, A0, scale0));
+  OK(PnFactorFollow(ctx.f, net->A, net->matrix_scale, 1e-14, &changed));
+  {
+    Vec          x, ax, y;
+    PetscReal    err, norm;
+    PetscRandom  rnd;
+    OK(MatCreateVecs(net->A, &x, &ax));
+    OK(VecDuplicate(x, &y));
+    OK(PetscRandomCreate(PETSC_COMM_SELF, &rnd));
+    OK(VecSetRandom(x, rnd));
+    OK(MatMult(net->A, x, ax));
+    OK(PnFactorSolve(ctx.f, net->matrix_scale, ax, y));
+    OK(VecAXPY(y, -1.0, x));
+    OK(VecNorm(y, NORM_2, &err));
+    OK(VecNorm(x, NORM_2, &norm));
+    print_message("factor followed through %d flips by %d terms: ||M^-1 A x - x|| / ||x|| = %.2g\n", (int)info.flips, (int)changed, err / norm);
+    assert_true(changed > 0 && err <= 1e-8 * norm);
+    OK(PetscRandomDestroy(&rnd));
+    OK(VecDestroy(&x));
+    OK(VecDestroy(&ax));
+    OK(VecDestroy(&y));
+  }
+  /* followed only where a term moved by more than half: the eigenvalues of
+   * M^-1 A lie in [1/1.5, 1/0.5], condition number k = 3, and CG's
+   * Chebyshev bound on the energy norm of the error, 2 rho^m with
+   * rho = (sqrt k - 1)/(sqrt k + 1), times sqrt k for the natural norm,
+   * reaches 1e-10 at m = ln(2 sqrt(3) 1e10)/ln(1/rho) = 18.4 */
+  OK(PnFactorBuild(ctx.f, A0, scale0));
+  its_stale = cg_iterations(net->A, &ctx);
+  OK(PnFactorFollow(ctx.f, net->A, net->matrix_scale, 0.5, &changed));
+  its_followed = cg_iterations(net->A, &ctx);
+  print_message("CG iterations to 1e-10 from zero: %d on the factor before the flips, %d followed (%d terms)\n", (int)its_stale, (int)its_followed, (int)changed);
+  assert_true(its_followed <= 19);
+  OK(PnFactorDestroy(&ctx.f));
+  OK(MatDestroy(&A0));
+  OK(PetscFree(moved));
+  OK(PnNetworkDestroy(&net));
+  OK(PnPackFree(&pack));
+}
+
+/* Transient steps of flipping grains on a reused, followed factor: the
+ * answer meets the solver tolerance, as with every other preconditioner. */
+static void followed_factor_within_tolerance(void **state)
+{
+  PnPack    pack;
+  PnNetwork net;
+  PnDisk   *moved;
+  PetscInt  followed = 0;
+  (void)state;
+  OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 31, 0.02, &pack));
+  OK(PetscMalloc1(pack.n, &moved));
+  OK(PetscOptionsSetValue(NULL, "-porenet_factor_updates", "1"));
+  net = network_on(&pack);
+  OK(PetscOptionsClearValue(NULL, "-porenet_factor_updates"));
+  OK(PnNetworkSetBoundary(net, PN_SIDE_YMAX, PN_BC_PRESSURE, 0));
+  OK(PnNetworkSetUp(net));
+  OK(PnNetworkSolveTransient(net, 1e-6));
+  for (PetscInt s = 1; s <= 6; s++) {
+    jitter(&pack, 2e-6, 100 + (unsigned long)s, moved);
+    OK(PnNetworkUpdate(net, moved, NULL));
+    OK(PnNetworkSolveTransient(net, 1e-6));
+    if (net->pc_age > 1 && net->factor_changes > 0) followed++;
+    assert_meets_solver_tolerance(net, "followed factor");
+  }
+  assert_true(followed > 0);
+  OK(PnNetworkDestroy(&net));
+  OK(PetscFree(moved));
+  OK(PnPackFree(&pack));
+}
+
 int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {cmocka_unit_test(keeps_identities), cmocka_unit_test(flips_repair_moderate_motion),
-                                     cmocka_unit_test(preconditioner_reuse_within_tolerance), cmocka_unit_test(extrapolated_guess_saves_iterations)};
+                                     cmocka_unit_test(preconditioner_reuse_within_tolerance), cmocka_unit_test(extrapolated_guess_saves_iterations),
+                                     cmocka_unit_test(factor_follows_the_matrix), cmocka_unit_test(followed_factor_within_tolerance)};
   return RUN(tests);
 }

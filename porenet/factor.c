@@ -1,0 +1,409 @@
+/* A CHOLMOD factor that follows the network matrix by rank updates.
+ *
+ * Why. Reusing one factor over many steps (YADE's PFV does) costs CG
+ * iterations once the matrix has moved from it, and a flip of two cells,
+ * or a throat gated open, moves a few entries all the way: CG then needed
+ * 5 to 10 iterations instead of 1 to 3 until the factor was rebuilt. Those
+ * few entries can be put into the factor instead, by CHOLMOD's
+ * update/downdate, at a cost of the order of one triangular solve.
+ *
+ * What is followed. The network matrix is a sum of couplings and a
+ * diagonal,
+ *   A = sum_{i<j} c_ij (e_i - e_j)(e_i - e_j)^T + diag(s),
+ * with c_ij = -a_ij >= 0 (conductances) and s_i = the row sum >= 0
+ * (storage, held sides, held pores). The factor is kept of a matrix M of
+ * the same form whose every c_ij and s_i is within a factor (1 +- tol) of
+ * A's: each term that moved further is updated (a rank-one change, sign by
+ * sign). Then (1 - tol) A <= M <= (1 + tol) A, so CG on M^-1 A converges
+ * at a rate bounded by the condition number (1 + tol) / (1 - tol)
+ * whatever has changed, and M stays positive definite through every
+ * downdate (updates are applied first).
+ *
+ * The matrix arrives divided by a scale (solve.c scales its diagonal to
+ * about 1); M is kept in the units of its factorisation. */
+#include "factor.h"
+#include <cholmod.h>
+
+struct _p_PnFactor {
+  cholmod_common  cm;
+  cholmod_factor *L;
+  cholmod_dense  *X, *Y, *E; /* cholmod_solve2's reused workspace */
+  PetscInt        n;
+  int            *pinv;   /* pore -> row of the permuted factor */
+  int            *perm;   /* the ordering kept for the next factorisation */
+  double          lnz_ordered; /* nnz(L) when that ordering was computed */
+  PetscInt       *mi, *mj; /* M's strict upper couplings, CSR */
+  double         *mc, *ms; /* c_ij and s_i of M */
+  PetscInt        mcap;    /* allocated length of mj, mc */
+  double          scale;   /* the scale M's factorisation was assembled with */
+  /* the changed terms of one follow: pore pair (j < 0: the row sum of i) */
+  PetscInt *ch_i, *ch_j, *ch_pos;
+  double   *ch_delta;
+  PetscInt  ch_cap;
+  /* the update columns handed to CHOLMOD */
+  int    *cp, *ci;
+  double *cx;
+};
+
+static PetscErrorCode check_cholmod(PnFactor f, const char *what)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(f->cm.status == CHOLMOD_OK, PETSC_COMM_SELF, PETSC_ERR_LIB, "CHOLMOD %s failed (status %d%s)", what, f->cm.status,
+             f->cm.status == CHOLMOD_NOT_POSDEF ? ": the matrix is not positive definite" : f->cm.status == CHOLMOD_OUT_OF_MEMORY ? ": out of memory" : "");
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnFactorCreate(PnFactor *f)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(f));
+  cholmod_start(&(*f)->cm);
+  /* simplicial LDL' with room in every column, which the update routines
+   * need: at 2e5 pores a simplicial factorisation took as long as a
+   * supernodal one converted (0.33 s), with a quarter less memory, and its
+   * triangular solves were faster (18 against 20 ms) */
+  (*f)->cm.final_asis      = 0;
+  (*f)->cm.final_super     = 0;
+  (*f)->cm.final_ll        = 0;
+  (*f)->cm.final_pack      = 0;
+  (*f)->cm.final_monotonic = 1;
+  (*f)->cm.print           = 0;
+  (*f)->cm.supernodal      = CHOLMOD_SIMPLICIAL;
+  PetscFunctionReturn(0);
+}
+
+static void free_factor(PnFactor f)
+{
+  cholmod_free_factor(&f->L, &f->cm);
+  cholmod_free_dense(&f->X, &f->cm);
+  cholmod_free_dense(&f->Y, &f->cm);
+  cholmod_free_dense(&f->E, &f->cm);
+}
+
+PetscErrorCode PnFactorDestroy(PnFactor *f)
+{
+  PetscFunctionBeginUser;
+  if (!*f) PetscFunctionReturn(0);
+  free_factor(*f);
+  cholmod_finish(&(*f)->cm);
+  PetscCall(PetscFree((*f)->pinv));
+  PetscCall(PetscFree((*f)->perm));
+  PetscCall(PetscFree3((*f)->mi, (*f)->mj, (*f)->mc));
+  PetscCall(PetscFree((*f)->ms));
+  PetscCall(PetscFree4((*f)->ch_i, (*f)->ch_j, (*f)->ch_pos, (*f)->ch_delta));
+  PetscCall(PetscFree3((*f)->cp, (*f)->ci, (*f)->cx));
+  PetscCall(PetscFree(*f));
+  PetscFunctionReturn(0);
+}
+
+PetscInt PnFactorSize(PnFactor f)
+{
+  return f->L ? f->n : -1;
+}
+
+/* A row's sum: round-off of the order of the diagonal's last digits
+ * counts as zero (a row of conductances alone sums to that). */
+static double row_sum(const PetscInt *aj, const PetscScalar *av, PetscInt lo, PetscInt hi, PetscInt row, double alpha)
+{
+  double sum = 0, diag = 0;
+  for (PetscInt k = lo; k < hi; k++) {
+    sum += PetscRealPart(av[k]);
+    if (aj[k] == row) diag = PetscRealPart(av[k]);
+  }
+  return sum > 1e-13 * PetscAbsReal(diag) ? alpha * sum : 0;
+}
+
+PetscErrorCode PnFactorBuild(PnFactor f, Mat A, double scale)
+{
+  const PetscInt    *ai, *aj;
+  const PetscScalar *av;
+  PetscInt           n, nnz = 0;
+  PetscBool          done;
+  cholmod_sparse     S = {0};
+
+  PetscFunctionBeginUser;
+  free_factor(f);
+  PetscCall(MatGetSize(A, &n, NULL));
+  PetscCall(MatGetRowIJ(A, 0, PETSC_FALSE, PETSC_FALSE, &n, &ai, &aj, &done));
+  PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_SUP, "the factor needs the matrix's rows (a SeqAIJ matrix)");
+  PetscCall(MatSeqAIJGetArrayRead(A, &av));
+  /* A is symmetric, so its rows read as columns are A: CHOLMOD takes the
+   * triangle it needs from them, without a copy. */
+  S.nrow = S.ncol = (size_t)n;
+  S.nzmax         = (size_t)ai[n];
+  S.p             = (void *)ai;
+  S.i             = (void *)aj;
+  S.x             = (void *)av;
+  S.stype         = 1;
+  S.itype         = CHOLMOD_INT;
+  S.xtype         = CHOLMOD_REAL;
+  S.dtype         = CHOLMOD_DOUBLE;
+  S.sorted        = 1;
+  S.packed        = 1;
+  /* The fill-reducing ordering of the last factorisation still fits a
+   * network whose pores are the same (a third of a factorisation's time
+   * saved), until the fill it leaves has grown by a tenth. */
+  if (f->perm && n == f->n) {
+    f->cm.nmethods           = 1;
+    f->cm.method[0].ordering = CHOLMOD_GIVEN;
+    f->L                     = cholmod_analyze_p(&S, f->perm, NULL, 0, &f->cm);
+  } else {
+    f->cm.nmethods = 0;
+    f->L           = cholmod_analyze(&S, &f->cm);
+  }
+  PetscCall(check_cholmod(f, "analysis"));
+  cholmod_factorize(&S, f->L, &f->cm);
+  PetscCall(check_cholmod(f, "factorisation"));
+  PetscCall(PetscLogFlops(f->cm.fl));
+  /* M: the couplings and row sums just factored */
+  if (n != f->n || !f->pinv) {
+    PetscCall(PetscFree(f->perm));
+    PetscCall(PetscFree(f->pinv));
+    PetscCall(PetscMalloc1(n, &f->pinv));
+  }
+  for (PetscInt i = 0; i < n; i++)
+    for (PetscInt k = ai[i]; k < ai[i + 1]; k++)
+      if (aj[k] > i) nnz++;
+  if (n != f->n || nnz > f->mcap || !f->mi) {
+    PetscCall(PetscFree3(f->mi, f->mj, f->mc));
+    PetscCall(PetscFree(f->ms));
+    f->mcap = PetscMax(nnz, 1);
+    PetscCall(PetscMalloc3(n + 1, &f->mi, f->mcap, &f->mj, f->mcap, &f->mc));
+    PetscCall(PetscMalloc1(n, &f->ms));
+  }
+  f->n = n;
+  for (PetscInt k = 0; k < n; k++) f->pinv[((int *)f->L->Perm)[k]] = (int)k;
+  if (!f->perm) {
+    PetscCall(PetscMalloc1(n, &f->perm));
+    f->lnz_ordered = f->cm.lnz;
+  }
+  if (f->cm.lnz > 1.1 * f->lnz_ordered) PetscCall(PetscFree(f->perm));
+  else PetscCall(PetscArraycpy(f->perm, (int *)f->L->Perm, n));
+  f->mi[0] = 0;
+  for (PetscInt i = 0, m = 0; i < n; i++) {
+    for (PetscInt k = ai[i]; k < ai[i + 1]; k++)
+      if (aj[k] > i) {
+        f->mj[m]   = aj[k];
+        f->mc[m++] = -PetscRealPart(av[k]);
+      }
+    f->mi[i + 1] = m;
+    f->ms[i]     = row_sum(aj, av, ai[i], ai[i + 1], i, 1);
+  }
+  f->scale = scale;
+  PetscCall(MatSeqAIJRestoreArrayRead(A, &av));
+  PetscCall(MatRestoreRowIJ(A, 0, PETSC_FALSE, PETSC_FALSE, &n, &ai, &aj, &done));
+  PetscFunctionReturn(0);
+}
+
+static PetscBool moved(double now, double kept, double tol)
+{
+  return PetscAbsReal(now - kept) > tol * PetscMax(PetscAbsReal(now), PetscAbsReal(kept)) ? PETSC_TRUE : PETSC_FALSE;
+}
+
+static PetscErrorCode record_change(PnFactor f, PetscInt *count, PetscInt i, PetscInt j, PetscInt pos, double delta)
+{
+  PetscFunctionBeginUser;
+  if (*count == f->ch_cap) {
+    PetscInt *ni, *nj, *np;
+    double   *nd;
+    PetscInt  cap = PetscMax(64, 2 * f->ch_cap);
+    PetscCall(PetscMalloc4(cap, &ni, cap, &nj, cap, &np, cap, &nd));
+    if (*count) {
+      PetscCall(PetscArraycpy(ni, f->ch_i, *count));
+      PetscCall(PetscArraycpy(nj, f->ch_j, *count));
+      PetscCall(PetscArraycpy(np, f->ch_pos, *count));
+      PetscCall(PetscArraycpy(nd, f->ch_delta, *count));
+    }
+    PetscCall(PetscFree4(f->ch_i, f->ch_j, f->ch_pos, f->ch_delta));
+    f->ch_i = ni, f->ch_j = nj, f->ch_pos = np, f->ch_delta = nd;
+    f->ch_cap = cap;
+    PetscCall(PetscFree3(f->cp, f->ci, f->cx));
+    PetscCall(PetscMalloc3(cap + 1, &f->cp, 2 * cap, &f->ci, 2 * cap, &f->cx));
+  }
+  f->ch_i[*count]     = i;
+  f->ch_j[*count]     = j;
+  f->ch_pos[*count]   = pos;
+  f->ch_delta[*count] = delta;
+  (*count)++;
+  PetscFunctionReturn(0);
+}
+
+/* One sign's terms as the columns of C, rows in the factor's order and
+ * sorted: M +-= C C^T. */
+static PetscErrorCode apply_terms(PnFactor f, PetscInt count, int update, PetscBool *lost)
+{
+  cholmod_sparse C = {0};
+  PetscInt       ncol = 0, nz = 0;
+
+  PetscFunctionBeginUser;
+  f->cp[0] = 0;
+  for (PetscInt k = 0; k < count; k++) {
+    const double d = f->ch_delta[k];
+    double       v;
+    if ((d > 0) != (update != 0) || d == 0) continue;
+    v = PetscSqrtReal(PetscAbsReal(d));
+    if (f->ch_j[k] < 0) {
+      f->ci[nz]   = f->pinv[f->ch_i[k]];
+      f->cx[nz++] = v;
+    } else {
+      const int a = f->pinv[f->ch_i[k]], b = f->pinv[f->ch_j[k]];
+      f->ci[nz]   = PetscMin(a, b);
+      f->cx[nz++] = v;
+      f->ci[nz]   = PetscMax(a, b);
+      f->cx[nz++] = -v;
+    }
+    f->cp[++ncol] = (int)nz;
+  }
+  if (!ncol) PetscFunctionReturn(0);
+  C.nrow  = (size_t)f->n;
+  C.ncol  = (size_t)ncol;
+  C.nzmax = (size_t)nz;
+  C.p     = f->cp;
+  C.i     = f->ci;
+  C.x     = f->cx;
+  C.stype = 0;
+  C.itype = CHOLMOD_INT;
+  C.xtype = CHOLMOD_REAL;
+  C.dtype = CHOLMOD_DOUBLE;
+  C.sorted = 1;
+  C.packed = 1;
+  cholmod_updown(update, &C, f->L, &f->cm);
+  /* a downdate that round-off makes indefinite: the caller factorises anew */
+  if (f->cm.status == CHOLMOD_NOT_POSDEF) *lost = PETSC_TRUE;
+  else PetscCall(check_cholmod(f, update ? "update" : "downdate"));
+  PetscCall(PetscLogFlops(f->cm.modfl));
+  PetscFunctionReturn(0);
+}
+
+/* M's coupling pattern grown by the pairs of A it lacked (their values,
+ * all brought in as changes, are A's). */
+static PetscErrorCode grow_pattern(PnFactor f, const PetscInt *ai, const PetscInt *aj, const PetscScalar *av, double alpha)
+{
+  PetscInt *mi, *mj, size = 0;
+  double   *mc;
+
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < f->n; i++) {
+    PetscInt k = ai[i], m = f->mi[i];
+    while (k < ai[i + 1] || m < f->mi[i + 1]) {
+      const PetscInt ja = k < ai[i + 1] ? aj[k] : PETSC_MAX_INT, jm = m < f->mi[i + 1] ? f->mj[m] : PETSC_MAX_INT;
+      if (ja <= i) {
+        k++;
+        continue;
+      }
+      size++;
+      if (ja <= jm) k++;
+      if (jm <= ja) m++;
+    }
+  }
+  PetscCall(PetscMalloc3(f->n + 1, &mi, size, &mj, size, &mc));
+  mi[0] = 0;
+  for (PetscInt i = 0, s = 0; i < f->n; i++) {
+    PetscInt k = ai[i], m = f->mi[i];
+    while (k < ai[i + 1] || m < f->mi[i + 1]) {
+      const PetscInt ja = k < ai[i + 1] ? aj[k] : PETSC_MAX_INT, jm = m < f->mi[i + 1] ? f->mj[m] : PETSC_MAX_INT;
+      if (ja <= i) {
+        k++;
+        continue;
+      }
+      mj[s]   = PetscMin(ja, jm);
+      mc[s++] = jm <= ja ? f->mc[m] : -alpha * PetscRealPart(av[k]);
+      if (ja <= jm) k++;
+      if (jm <= ja) m++;
+    }
+    mi[i + 1] = s;
+  }
+  PetscCall(PetscFree3(f->mi, f->mj, f->mc));
+  f->mi = mi, f->mj = mj, f->mc = mc;
+  f->mcap = size;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnFactorFollow(PnFactor f, Mat A, double scale, double tol, PetscInt *nchanged)
+{
+  const PetscInt    *ai, *aj;
+  const PetscScalar *av;
+  PetscInt           n, count = 0;
+  PetscBool          done, new_pairs = PETSC_FALSE;
+  const double       alpha = scale / f->scale;
+
+  PetscFunctionBeginUser;
+  PetscCall(MatGetSize(A, &n, NULL));
+  PetscCheck(f->L && n == f->n, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "the factor is of %" PetscInt_FMT " pores, the matrix of %" PetscInt_FMT ": build it again", f->L ? f->n : 0, n);
+  PetscCall(MatGetRowIJ(A, 0, PETSC_FALSE, PETSC_FALSE, &n, &ai, &aj, &done));
+  PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_SUP, "the factor needs the matrix's rows (a SeqAIJ matrix)");
+  PetscCall(MatSeqAIJGetArrayRead(A, &av));
+  for (PetscInt i = 0; i < n; i++) {
+    PetscInt     k = ai[i], m = f->mi[i];
+    const double s = row_sum(aj, av, ai[i], ai[i + 1], i, alpha);
+    if (moved(s, f->ms[i], tol)) PetscCall(record_change(f, &count, i, -1, i, s - f->ms[i]));
+    /* merge the row's couplings beyond the diagonal with M's */
+    while (k < ai[i + 1] || m < f->mi[i + 1]) {
+      const PetscInt ja = k < ai[i + 1] ? aj[k] : PETSC_MAX_INT, jm = m < f->mi[i + 1] ? f->mj[m] : PETSC_MAX_INT;
+      double         c_now, c_kept;
+      PetscInt       j, pos;
+      if (ja <= i) {
+        k++;
+        continue;
+      }
+      j      = PetscMin(ja, jm);
+      c_now  = ja == j ? -alpha * PetscRealPart(av[k]) : 0;
+      c_kept = jm == j ? f->mc[m] : 0;
+      pos    = jm == j ? m : -1;
+      if (moved(c_now, c_kept, tol)) {
+        PetscCall(record_change(f, &count, i, j, pos, c_now - c_kept));
+        if (pos < 0) new_pairs = PETSC_TRUE;
+      }
+      if (ja == j) k++;
+      if (jm == j) m++;
+    }
+  }
+  if (count) {
+    PetscBool lost = PETSC_FALSE;
+    PetscCall(apply_terms(f, count, 1, &lost));
+    PetscCall(apply_terms(f, count, 0, &lost));
+    if (lost) {
+      free_factor(f);
+      count = -1;
+    }
+  }
+  if (count > 0) {
+    for (PetscInt c = 0; c < count; c++) {
+      if (f->ch_j[c] < 0) f->ms[f->ch_pos[c]] += f->ch_delta[c];
+      else if (f->ch_pos[c] >= 0) f->mc[f->ch_pos[c]] += f->ch_delta[c];
+    }
+    if (new_pairs) PetscCall(grow_pattern(f, ai, aj, av, alpha));
+  }
+  PetscCall(MatSeqAIJRestoreArrayRead(A, &av));
+  PetscCall(MatRestoreRowIJ(A, 0, PETSC_FALSE, PETSC_FALSE, &n, &ai, &aj, &done));
+  *nchanged = count;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PnFactorSolve(PnFactor f, double scale, Vec x, Vec y)
+{
+  const PetscScalar *xa;
+  PetscScalar       *ya;
+  cholmod_dense      B = {0};
+
+  PetscFunctionBeginUser;
+  PetscCheck(f->L, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "the factor has not been built");
+  PetscCall(VecGetArrayRead(x, &xa));
+  B.nrow = B.d = B.nzmax = (size_t)f->n;
+  B.ncol                 = 1;
+  B.x                    = (void *)xa;
+  B.xtype                = CHOLMOD_REAL;
+  B.dtype                = CHOLMOD_DOUBLE;
+  cholmod_solve2(CHOLMOD_A, f->L, &B, NULL, &f->X, NULL, &f->Y, &f->E, &f->cm);
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  PetscCall(check_cholmod(f, "solve"));
+  PetscCall(PetscLogFlops(4 * f->cm.lnz + 2.0 * f->n));
+  PetscCall(VecGetArray(y, &ya));
+  {
+    /* M is A times f->scale / scale */
+    const double ratio = scale / f->scale, *X = f->X->x;
+    for (PetscInt i = 0; i < f->n; i++) ya[i] = ratio * X[i];
+  }
+  PetscCall(VecRestoreArray(y, &ya));
+  PetscFunctionReturn(0);
+}
