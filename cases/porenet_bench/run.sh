@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # porenet per-coupling-step benchmark: random packs of 1e3 .. 1e6 disks,
-# three solver set-ups: CG + BoomerAMG (the default), CG preconditioned by
-# a CHOLMOD Cholesky factor reused over up to 10 steps (as YADE's PFV does),
-# and a fresh CHOLMOD factorisation every step. Packs are generated once into
+# four solver set-ups: CG + BoomerAMG (the default), CG preconditioned by
+# a CHOLMOD Cholesky factor reused while reuse pays (as YADE's PFV reuses
+# its factor), the same factor followed by rank updates where the matrix
+# moved far from it (-porenet_factor_updates), and a fresh CHOLMOD
+# factorisation every step. Packs are generated once into
 # cases/porenet_bench/packs/ (the 1e6 pack takes several minutes).
 # Grains drift at constant random velocities (up to 1e-4 mean radii per
 # step); pass -bench_motion jitter in BENCH_OPTIONS for a fresh random
@@ -25,6 +27,8 @@ for n in $sizes; do
   "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cg+amg ${BENCH_OPTIONS:-}
   "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cg+chol ${BENCH_OPTIONS:-} \
     -pc_type cholesky -pc_factor_mat_solver_type cholmod
+  "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cg+follow ${BENCH_OPTIONS:-} \
+    -porenet_factor_updates
   "$bin/cases/porenet_bench/porenet_bench" -bench_pack "$pack" -bench_label cholmod ${BENCH_OPTIONS:-} \
     -ksp_type preonly -pc_type cholesky -pc_factor_mat_solver_type cholmod
 done
