@@ -338,9 +338,41 @@ static PetscErrorCode step_bonds(DpCoupler dp, const LbAtoms *at, double **fext,
   PetscFunctionReturn(0);
 }
 
+/* LIGGGHTS deletes a grain that has left its domain at the next
+ * re-neighbouring but counts its atoms again only at thermo output; until
+ * then lammps_gather_atoms only warns and leaves the buffer as it was, and
+ * the coupling would go on with stale positions. So count the grains the
+ * ranks hold. */
+static PetscErrorCode check_no_grain_lost(DpCoupler dp)
+{
+  LbAtoms at;
+  int     held;
+
+  PetscFunctionBeginUser;
+  lb_get_atoms(dp->lmp, &at);
+  PetscCallMPI(MPI_Allreduce(&at.nlocal, &held, 1, MPI_INT, MPI_SUM, dp->comm));
+  if (held != dp->ngrain) {
+    char    *present;
+    PetscInt lost = -1;
+    PetscCall(PetscCalloc1(dp->ngrain, &present));
+    for (int i = 0; i < at.nlocal; i++) present[at.tag[i] - 1] = 1;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, present, (int)dp->ngrain, MPI_CHAR, MPI_MAX, dp->comm));
+    for (PetscInt g = 0; g < dp->ngrain && lost < 0; g++)
+      if (!present[g]) lost = g;
+    PetscCall(PetscFree(present));
+    SETERRQ(dp->comm, PETSC_ERR_NOT_CONVERGED,
+            "grain %" PetscInt_FMT " left LIGGGHTS's domain by DEM step %ld (%d of %" PetscInt_FMT " grains are left; it was last gathered at (%g, %g) m, "
+            "and was inside every wall at every step before): it moved more than the margin between the walls and the domain's edge in one step, so "
+            "the grains blew apart; the last frame in %s is intact",
+            lost + 1, dp->step, held, dp->ngrain, lost >= 0 ? dp->gather[3 * lost] : 0.0, lost >= 0 ? dp->gather[3 * lost + 1] : 0.0, dp->h5path);
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode DpCouplerGatherGrains(DpCoupler dp, double *xy)
 {
   PetscFunctionBeginUser;
+  PetscCall(check_no_grain_lost(dp));
   lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
   for (PetscInt i = 0; i < dp->ngrain; i++) {
     xy[2 * i]     = dp->gather[3 * i];
@@ -352,6 +384,7 @@ PetscErrorCode DpCouplerGatherGrains(DpCoupler dp, double *xy)
 PetscErrorCode DpCouplerGatherDisks(DpCoupler dp, PnDisk *disk)
 {
   PetscFunctionBeginUser;
+  PetscCall(check_no_grain_lost(dp));
   lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
   for (PetscInt i = 0; disk && i < dp->ngrain; i++) disk[i] = (PnDisk){.x = dp->gather[3 * i], .y = dp->gather[3 * i + 1], .r = dp->radius[i]};
   PetscFunctionReturn(0);
@@ -546,8 +579,7 @@ PetscErrorCode DpCouplerRunSteps(DpCoupler dp, PetscInt n)
   PetscCall(PetscLogEventEnd(DP_EVENT_DEM, 0, 0, 0, 0));
   PetscCall(PetscTime(&t1));
   dp->timers.total += t1 - t0;
-  PetscCheck(lammps_get_natoms(dp->lmp) == dp->ngrain, dp->comm, PETSC_ERR_PLIB, "LIGGGHTS lost grains: %d of %" PetscInt_FMT " left",
-             lammps_get_natoms(dp->lmp), dp->ngrain);
+  PetscCall(check_no_grain_lost(dp));
   PetscFunctionReturn(0);
 }
 
