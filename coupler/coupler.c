@@ -245,8 +245,10 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
      * there (0.15 against 1.4 ms per solve at 1e3 grains, measured with
      * cases/dempore_bench), so it is dempore's default unless the options
      * choose another preconditioner. */
-    PetscBool pc_given, reuse_given;
+    PetscBool pc_given, reuse_given, follow = PETSC_FALSE;
     PetscCall(PetscOptionsHasName(NULL, NULL, "-pc_type", &pc_given));
+    PetscCall(PetscOptionsGetBool(NULL, NULL, "-porenet_factor_updates", &follow, NULL)); /* chooses its own */
+    pc_given = pc_given || follow ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PetscOptionsHasName(NULL, NULL, "-porenet_pc_reuse", &reuse_given));
     if (!pc_given) {
       PetscCall(PetscOptionsSetValue(NULL, "-pc_type", "cholesky"));
