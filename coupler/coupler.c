@@ -353,20 +353,22 @@ static PetscErrorCode check_no_grain_lost(DpCoupler dp)
   PetscFunctionBeginUser;
   lb_get_atoms(dp->lmp, &at);
   PetscCallMPI(MPI_Allreduce(&at.nlocal, &held, 1, MPI_INT, MPI_SUM, dp->comm));
-  if (held != dp->ngrain) {
-    char    *present;
-    PetscInt lost = -1;
+  PetscCheck(held <= dp->ngrain, dp->comm, PETSC_ERR_PLIB, "LIGGGHTS holds %d grains where the sample has %" PetscInt_FMT ": did the inputs insert more?", held, dp->ngrain);
+  if (held < dp->ngrain) {
+    unsigned char *present;
+    PetscInt       lost = 0;
+    char           seen[160] = "before the first gather";
     PetscCall(PetscCalloc1(dp->ngrain, &present));
-    for (int i = 0; i < at.nlocal; i++) present[at.tag[i] - 1] = 1;
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, present, (int)dp->ngrain, MPI_CHAR, MPI_MAX, dp->comm));
-    for (PetscInt g = 0; g < dp->ngrain && lost < 0; g++)
-      if (!present[g]) lost = g;
+    for (int i = 0; i < at.nlocal; i++)
+      if (at.tag[i] >= 1 && at.tag[i] <= dp->ngrain) present[at.tag[i] - 1] = 1;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, present, (int)dp->ngrain, MPI_UNSIGNED_CHAR, MPI_MAX, dp->comm));
+    while (lost < dp->ngrain - 1 && present[lost]) lost++;
     PetscCall(PetscFree(present));
+    if (dp->gathered) PetscCall(PetscSNPrintf(seen, sizeof(seen), "last gathered at (%g, %g) m", dp->gather[3 * lost], dp->gather[3 * lost + 1]));
     SETERRQ(dp->comm, PETSC_ERR_NOT_CONVERGED,
-            "grain %" PetscInt_FMT " left LIGGGHTS's domain by DEM step %ld (%d of %" PetscInt_FMT " grains are left; it was last gathered at (%g, %g) m, "
-            "and was inside every wall at every step before): it moved more than the margin between the walls and the domain's edge in one step, so "
-            "the grains blew apart; the last frame in %s is intact",
-            lost + 1, dp->step, held, dp->ngrain, lost >= 0 ? dp->gather[3 * lost] : 0.0, lost >= 0 ? dp->gather[3 * lost + 1] : 0.0, dp->h5path);
+            "grain %" PetscInt_FMT " left LIGGGHTS's domain by DEM step %ld (%d of %" PetscInt_FMT " grains are left; it was %s, and inside every wall at every "
+            "step before): it moved more than the margin between the walls and the domain's edge in one step, so the grains blew apart; the last frame in %s is intact",
+            lost + 1, dp->step, held, dp->ngrain, seen, dp->h5path);
   }
   PetscFunctionReturn(0);
 }
@@ -376,6 +378,7 @@ PetscErrorCode DpCouplerGatherGrains(DpCoupler dp, double *xy)
   PetscFunctionBeginUser;
   PetscCall(check_no_grain_lost(dp));
   lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
+  dp->gathered = PETSC_TRUE;
   for (PetscInt i = 0; i < dp->ngrain; i++) {
     xy[2 * i]     = dp->gather[3 * i];
     xy[2 * i + 1] = dp->gather[3 * i + 1];
@@ -388,6 +391,7 @@ PetscErrorCode DpCouplerGatherDisks(DpCoupler dp, PnDisk *disk)
   PetscFunctionBeginUser;
   PetscCall(check_no_grain_lost(dp));
   lammps_gather_atoms(dp->lmp, (char *)"x", 1, 3, dp->gather);
+  dp->gathered = PETSC_TRUE;
   for (PetscInt i = 0; disk && i < dp->ngrain; i++) disk[i] = (PnDisk){.x = dp->gather[3 * i], .y = dp->gather[3 * i + 1], .r = dp->radius[i]};
   PetscFunctionReturn(0);
 }

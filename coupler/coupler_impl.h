@@ -75,6 +75,7 @@ struct _p_DpCoupler {
   PnDisk    *disk;          /* rank 0: grains as porenet disks */
   double    *pore_force;    /* 2 per grain, held over the interval */
   double    *gather;        /* 3 per grain, lammps_gather_atoms buffer */
+  PetscBool  gathered;      /* the buffer holds positions */
   PnBCType   bc_type[PN_NSIDES];
   double     bc_pressure[PN_NSIDES];
 

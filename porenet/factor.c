@@ -24,6 +24,10 @@
 #include "factor.h"
 #include <cholmod.h>
 
+#if defined(PETSC_USE_64BIT_INDICES)
+  #error "factor.c hands PetscInt arrays to CHOLMOD's int interface"
+#endif
+
 struct _p_PnFactor {
   cholmod_common  cm;
   cholmod_factor *L;
@@ -96,9 +100,11 @@ PetscErrorCode PnFactorDestroy(PnFactor *f)
   PetscFunctionReturn(0);
 }
 
-PetscInt PnFactorSize(PnFactor f)
+PetscErrorCode PnFactorForgetOrdering(PnFactor f)
 {
-  return f->L ? f->n : -1;
+  PetscFunctionBeginUser;
+  PetscCall(PetscFree(f->perm));
+  PetscFunctionReturn(0);
 }
 
 /* A row's sum: round-off of the order of the diagonal's last digits
@@ -140,27 +146,35 @@ PetscErrorCode PnFactorBuild(PnFactor f, Mat A, double scale)
   S.dtype         = CHOLMOD_DOUBLE;
   S.sorted        = 1;
   S.packed        = 1;
-  /* The fill-reducing ordering of the last factorisation still fits a
-   * network whose pores are the same (a third of a factorisation's time
-   * saved), until the fill it leaves has grown by a tenth. */
-  if (f->perm && n == f->n) {
-    f->cm.nmethods           = 1;
-    f->cm.method[0].ordering = CHOLMOD_GIVEN;
-    f->L                     = cholmod_analyze_p(&S, f->perm, NULL, 0, &f->cm);
-  } else {
-    f->cm.nmethods = 0;
-    f->L           = cholmod_analyze(&S, &f->cm);
-  }
-  PetscCall(check_cholmod(f, "analysis"));
-  cholmod_factorize(&S, f->L, &f->cm);
-  PetscCall(check_cholmod(f, "factorisation"));
-  PetscCall(PetscLogFlops(f->cm.fl));
-  /* M: the couplings and row sums just factored */
   if (n != f->n || !f->pinv) {
     PetscCall(PetscFree(f->perm));
     PetscCall(PetscFree(f->pinv));
     PetscCall(PetscMalloc1(n, &f->pinv));
   }
+  /* The fill-reducing ordering of the last factorisation still fits a
+   * network whose pores are the same (flips renumber none; at 2e5 pores
+   * the analysis then took 0.026 s instead of 0.094) while the fill it
+   * leaves stays within a tenth of a fresh ordering's: checked on the
+   * symbolic analysis, before any numeric work. */
+  if (f->perm && n == f->n) {
+    f->cm.nmethods           = 1;
+    f->cm.method[0].ordering = CHOLMOD_GIVEN;
+    f->L                     = cholmod_analyze_p(&S, f->perm, NULL, 0, &f->cm);
+    PetscCall(check_cholmod(f, "analysis"));
+    if (f->cm.lnz > 1.1 * f->lnz_ordered) cholmod_free_factor(&f->L, &f->cm);
+  }
+  if (!f->L) {
+    f->cm.nmethods = 0;
+    f->L           = cholmod_analyze(&S, &f->cm);
+    PetscCall(check_cholmod(f, "analysis"));
+    f->lnz_ordered = f->cm.lnz;
+  }
+  cholmod_factorize(&S, f->L, &f->cm);
+  PetscCall(check_cholmod(f, "factorisation"));
+  PetscCall(PetscLogFlops(f->cm.fl));
+  if (!f->perm) PetscCall(PetscMalloc1(n, &f->perm));
+  PetscCall(PetscArraycpy(f->perm, (int *)f->L->Perm, n));
+  /* M: the couplings and row sums just factored */
   for (PetscInt i = 0; i < n; i++)
     for (PetscInt k = ai[i]; k < ai[i + 1]; k++)
       if (aj[k] > i) nnz++;
@@ -173,12 +187,6 @@ PetscErrorCode PnFactorBuild(PnFactor f, Mat A, double scale)
   }
   f->n = n;
   for (PetscInt k = 0; k < n; k++) f->pinv[((int *)f->L->Perm)[k]] = (int)k;
-  if (!f->perm) {
-    PetscCall(PetscMalloc1(n, &f->perm));
-    f->lnz_ordered = f->cm.lnz;
-  }
-  if (f->cm.lnz > 1.1 * f->lnz_ordered) PetscCall(PetscFree(f->perm));
-  else PetscCall(PetscArraycpy(f->perm, (int *)f->L->Perm, n));
   f->mi[0] = 0;
   for (PetscInt i = 0, m = 0; i < n; i++) {
     for (PetscInt k = ai[i]; k < ai[i + 1]; k++)
@@ -268,54 +276,63 @@ static PetscErrorCode apply_terms(PnFactor f, PetscInt count, int update, PetscB
   C.sorted = 1;
   C.packed = 1;
   cholmod_updown(update, &C, f->L, &f->cm);
-  /* a downdate that round-off makes indefinite: the caller factorises anew */
-  if (f->cm.status == CHOLMOD_NOT_POSDEF) *lost = PETSC_TRUE;
-  else PetscCall(check_cholmod(f, update ? "update" : "downdate"));
+  PetscCall(check_cholmod(f, update ? "update" : "downdate"));
   PetscCall(PetscLogFlops(f->cm.modfl));
+  if (!update) {
+    /* cholmod_updown carries on through a downdate that round-off has made
+     * indefinite (it reports nothing): look at D, the first entry of each
+     * column of the simplicial LDL' factor; the caller factorises anew */
+    const int    *Lp = f->L->p;
+    const double *Lx = f->L->x;
+    for (PetscInt j = 0; j < f->n; j++)
+      if (!(Lx[Lp[j]] > 0 && PetscIsNormalReal(Lx[Lp[j]]))) *lost = PETSC_TRUE;
+  }
   PetscFunctionReturn(0);
 }
 
-/* M's coupling pattern grown by the pairs of A it lacked (their values,
- * all brought in as changes, are A's). */
-static PetscErrorCode grow_pattern(PnFactor f, const PetscInt *ai, const PetscInt *aj, const PetscScalar *av, double alpha)
+/* M's coupling pattern merged with A's: the pairs it lacked join (with
+ * A's values, all brought in as changes), the pairs whose coupling is now
+ * zero leave. Counts when mj is NULL. */
+static PetscInt merge_pattern(PnFactor f, const PetscInt *ai, const PetscInt *aj, const PetscScalar *av, double alpha, PetscInt *mi, PetscInt *mj, double *mc)
 {
-  PetscInt *mi, *mj, size = 0;
-  double   *mc;
-
-  PetscFunctionBeginUser;
+  PetscInt size = 0;
+  if (mi) mi[0] = 0;
   for (PetscInt i = 0; i < f->n; i++) {
     PetscInt k = ai[i], m = f->mi[i];
     while (k < ai[i + 1] || m < f->mi[i + 1]) {
       const PetscInt ja = k < ai[i + 1] ? aj[k] : PETSC_MAX_INT, jm = m < f->mi[i + 1] ? f->mj[m] : PETSC_MAX_INT;
+      double         c;
       if (ja <= i) {
         k++;
         continue;
       }
-      size++;
-      if (ja <= jm) k++;
-      if (jm <= ja) m++;
-    }
-  }
-  PetscCall(PetscMalloc3(f->n + 1, &mi, size, &mj, size, &mc));
-  mi[0] = 0;
-  for (PetscInt i = 0, s = 0; i < f->n; i++) {
-    PetscInt k = ai[i], m = f->mi[i];
-    while (k < ai[i + 1] || m < f->mi[i + 1]) {
-      const PetscInt ja = k < ai[i + 1] ? aj[k] : PETSC_MAX_INT, jm = m < f->mi[i + 1] ? f->mj[m] : PETSC_MAX_INT;
-      if (ja <= i) {
-        k++;
-        continue;
+      c = jm <= ja ? f->mc[m] : -alpha * PetscRealPart(av[k]);
+      if (c != 0) {
+        if (mj) {
+          mj[size] = PetscMin(ja, jm);
+          mc[size] = c;
+        }
+        size++;
       }
-      mj[s]   = PetscMin(ja, jm);
-      mc[s++] = jm <= ja ? f->mc[m] : -alpha * PetscRealPart(av[k]);
       if (ja <= jm) k++;
       if (jm <= ja) m++;
     }
-    mi[i + 1] = s;
+    if (mi) mi[i + 1] = size;
   }
+  return size;
+}
+
+static PetscErrorCode grow_pattern(PnFactor f, const PetscInt *ai, const PetscInt *aj, const PetscScalar *av, double alpha)
+{
+  PetscInt *mi, *mj, size = merge_pattern(f, ai, aj, av, alpha, NULL, NULL, NULL);
+  double   *mc;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc3(f->n + 1, &mi, PetscMax(size, 1), &mj, PetscMax(size, 1), &mc));
+  merge_pattern(f, ai, aj, av, alpha, mi, mj, mc);
   PetscCall(PetscFree3(f->mi, f->mj, f->mc));
   f->mi = mi, f->mj = mj, f->mc = mc;
-  f->mcap = size;
+  f->mcap = PetscMax(size, 1);
   PetscFunctionReturn(0);
 }
 
@@ -400,7 +417,7 @@ PetscErrorCode PnFactorSolve(PnFactor f, double scale, Vec x, Vec y)
   PetscCall(PetscLogFlops(4 * f->cm.lnz + 2.0 * f->n));
   PetscCall(VecGetArray(y, &ya));
   {
-    /* M is A times f->scale / scale */
+    /* the present A is M times f->scale / scale */
     const double ratio = scale / f->scale, *X = f->X->x;
     for (PetscInt i = 0; i < f->n; i++) ya[i] = ratio * X[i];
   }

@@ -21,5 +21,6 @@ PetscErrorCode PnFactorBuild(PnFactor f, Mat A, double scale);
 PetscErrorCode PnFactorFollow(PnFactor f, Mat A, double scale, double tol, PetscInt *nchanged);
 /* y = M^-1 x for the current A (assembled divided by scale). */
 PetscErrorCode PnFactorSolve(PnFactor f, double scale, Vec x, Vec y);
-PetscInt       PnFactorSize(PnFactor f);
+/* The next build orders the matrix afresh (the pores were renumbered). */
+PetscErrorCode PnFactorForgetOrdering(PnFactor f);
 #endif

@@ -51,6 +51,7 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
   PetscInt      *start;
 
   PetscFunctionBeginUser;
+  if (!keep_pc && net->factor) PetscCall(PnFactorForgetOrdering(net->factor)); /* renumbered pores */
   keep_pc = keep_pc && net->P && net->pc_age < PnPreconditionerReuseLimit(net) ? PETSC_TRUE : PETSC_FALSE;
   if (keep_pc) {
     PetscInt m;
@@ -359,7 +360,10 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     PetscCall(KSPSetReusePreconditioner(net->ksp, fresh ? PETSC_FALSE : PETSC_TRUE));
     PetscCall(PetscGetFlops(&flops_setup));
     PetscCall(KSPSetUp(net->ksp)); /* a fresh preconditioner is built here */
-    if (net->factor && fresh) PetscCall(PnFactorBuild(net->factor, net->A, net->matrix_scale));
+    if (net->factor && fresh) {
+      PetscCall(PnFactorBuild(net->factor, net->A, net->matrix_scale));
+      net->factor_changes = 0;
+    }
     PetscCall(PetscGetFlops(&flops_solve));
     flops_setup = flops_solve - flops_setup;
     if (net->factor && !fresh) {
