@@ -119,14 +119,19 @@ static double orientation(const PnDisk *a, const PnDisk *b, const PnDisk *c)
 /* Largest turn against a cell's orientation (an inverted triangle, or a
  * concave corner of a merged polygon), / r_mean^2; 0 if every cell is
  * convex. */
-static double worst_turn(const PnNetwork net)
+static double worst_turn(const PnNetwork net, PetscInt *cell)
 {
   double w = 0;
+  if (cell) *cell = -1;
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
-    for (PetscInt k = 0; k < m; k++)
-      w = PetscMax(w, -orientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + (k + 1) % m]],
-                                   &net->grain[net->cell_grain[s + (k + 2) % m]]));
+    for (PetscInt k = 0; k < m; k++) {
+      const double turn = -orientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + (k + 1) % m]], &net->grain[net->cell_grain[s + (k + 2) % m]]);
+      if (turn > w) {
+        w = turn;
+        if (cell) *cell = p;
+      }
+    }
   }
   return w / (net->r_mean * net->r_mean);
 }
@@ -163,7 +168,7 @@ PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
 
   PetscFunctionBeginUser;
   /* an inverted or concave corner beyond round-off always needs a repair */
-  w = worst_turn(net) > 1e-12 ? PETSC_MAX_REAL : 0;
+  w = worst_turn(net, NULL) > 1e-12 ? PETSC_MAX_REAL : 0;
   for (PetscInt t = 0; t < net->nthroat; t++) {
     double wt;
     PetscCall(PnNetworkPowerTestThroat(net, t, &wt));
@@ -283,11 +288,16 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
         /* a polygon cell: only a violation needs handling */
         double w = 0;
         PetscCall(PnNetworkPowerTestThroat(net, t, &w));
-        if (w * r2 > tol) blocked++;
+        if (w * r2 > tol) {
+          PetscCall(PetscInfo(NULL, "throat %" PetscInt_FMT " of polygon cells %" PetscInt_FMT " (%" PetscInt_FMT " corners) and %" PetscInt_FMT " (%" PetscInt_FMT ") violates the power test by %g r^2: retriangulate\n", t, th->p,
+                              net->cell_ptr[th->p + 1] - net->cell_ptr[th->p], th->q, net->cell_ptr[th->q + 1] - net->cell_ptr[th->q], w));
+          blocked++;
+        }
         continue;
       }
       if (power_excess(&net->grain[th->a], &net->grain[th->b], &net->grain[c], &net->grain[d]) >= -tol) continue;
       if (orientation(&net->grain[th->a], &net->grain[d], &net->grain[c]) <= 0 || orientation(&net->grain[d], &net->grain[th->b], &net->grain[c]) <= 0) {
+        PetscCall(PetscInfo(NULL, "throat %" PetscInt_FMT " violates the power test but its two cells are not convex together: retriangulate\n", t));
         blocked++;
         continue;
       }
@@ -303,8 +313,13 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
     }
     if (blocked) break;
     if (!flips) {
-      /* flips also undo inversions; one left needs a retriangulation */
-      *repaired = worst_turn(net) > 1e-12 ? PETSC_FALSE : PETSC_TRUE;
+      /* flips also undo inversions; one left needs a retriangulation (on
+       * a lattice: three collinear grains along a flat wall make a hull
+       * cell of no area, which the slightest motion inverts) */
+      PetscInt     cell;
+      const double turn = worst_turn(net, &cell);
+      *repaired         = turn > 1e-12 ? PETSC_FALSE : PETSC_TRUE;
+      if (!*repaired) PetscCall(PetscInfo(NULL, "cell %" PetscInt_FMT " is inverted (by %g r^2 of twice its area): retriangulate\n", cell, turn));
       break;
     }
     *nflips += flips;
