@@ -107,6 +107,25 @@ PetscErrorCode PnFactorForgetOrdering(PnFactor f)
   PetscFunctionReturn(0);
 }
 
+/* CHOLMOD's view of packed, sorted compressed columns we own. */
+static cholmod_sparse wrap_columns(PetscInt nrow, PetscInt ncol, const void *p, const void *i, const void *x, int stype)
+{
+  cholmod_sparse S = {0};
+  S.nrow           = (size_t)nrow;
+  S.ncol           = (size_t)ncol;
+  S.nzmax          = (size_t)((const int *)p)[ncol];
+  S.p              = (void *)p;
+  S.i              = (void *)i;
+  S.x              = (void *)x;
+  S.stype          = stype;
+  S.itype          = CHOLMOD_INT;
+  S.xtype          = CHOLMOD_REAL;
+  S.dtype          = CHOLMOD_DOUBLE;
+  S.sorted         = 1;
+  S.packed         = 1;
+  return S;
+}
+
 /* A row's sum: round-off of the order of the diagonal's last digits
  * counts as zero (a row of conductances alone sums to that). */
 static double row_sum(const PetscInt *aj, const PetscScalar *av, PetscInt lo, PetscInt hi, PetscInt row, double alpha)
@@ -125,7 +144,7 @@ PetscErrorCode PnFactorBuild(PnFactor f, Mat A, double scale)
   const PetscScalar *av;
   PetscInt           n, nnz = 0;
   PetscBool          done;
-  cholmod_sparse     S = {0};
+  cholmod_sparse     S;
 
   PetscFunctionBeginUser;
   free_factor(f);
@@ -135,17 +154,7 @@ PetscErrorCode PnFactorBuild(PnFactor f, Mat A, double scale)
   PetscCall(MatSeqAIJGetArrayRead(A, &av));
   /* A is symmetric, so its rows read as columns are A: CHOLMOD takes the
    * triangle it needs from them, without a copy. */
-  S.nrow = S.ncol = (size_t)n;
-  S.nzmax         = (size_t)ai[n];
-  S.p             = (void *)ai;
-  S.i             = (void *)aj;
-  S.x             = (void *)av;
-  S.stype         = 1;
-  S.itype         = CHOLMOD_INT;
-  S.xtype         = CHOLMOD_REAL;
-  S.dtype         = CHOLMOD_DOUBLE;
-  S.sorted        = 1;
-  S.packed        = 1;
+  S = wrap_columns(n, n, ai, aj, av, 1);
   if (n != f->n || !f->pinv) {
     PetscCall(PetscFree(f->perm));
     PetscCall(PetscFree(f->pinv));
@@ -240,7 +249,7 @@ static PetscErrorCode record_change(PnFactor f, PetscInt *count, PetscInt i, Pet
  * sorted: M +-= C C^T. */
 static PetscErrorCode apply_terms(PnFactor f, PetscInt count, int update, PetscBool *lost)
 {
-  cholmod_sparse C = {0};
+  cholmod_sparse C;
   PetscInt       ncol = 0, nz = 0;
 
   PetscFunctionBeginUser;
@@ -263,18 +272,7 @@ static PetscErrorCode apply_terms(PnFactor f, PetscInt count, int update, PetscB
     f->cp[++ncol] = (int)nz;
   }
   if (!ncol) PetscFunctionReturn(0);
-  C.nrow  = (size_t)f->n;
-  C.ncol  = (size_t)ncol;
-  C.nzmax = (size_t)nz;
-  C.p     = f->cp;
-  C.i     = f->ci;
-  C.x     = f->cx;
-  C.stype = 0;
-  C.itype = CHOLMOD_INT;
-  C.xtype = CHOLMOD_REAL;
-  C.dtype = CHOLMOD_DOUBLE;
-  C.sorted = 1;
-  C.packed = 1;
+  C = wrap_columns(f->n, ncol, f->cp, f->ci, f->cx, 0);
   cholmod_updown(update, &C, f->L, &f->cm);
   PetscCall(check_cholmod(f, update ? "update" : "downdate"));
   PetscCall(PetscLogFlops(f->cm.modfl));

@@ -235,6 +235,21 @@ static int compare_throats(const void *pa, const void *pb)
  * round-off the flipped cells must be those of a triangulation from scratch
  * (inside; at the hull the old boundary is kept, so there they may
  * differ). */
+/* A network on the pack whose every power-test violation is repaired
+ * (flips even for small motions), held at 1 Pa at the bottom, after one
+ * transient solve. */
+static PnNetwork flipping_network(const PnPack *pack)
+{
+  PnNetwork net;
+  OK(PetscOptionsSetValue(NULL, "-porenet_update_tol", "1e-12"));
+  net = network_on(pack);
+  OK(PetscOptionsClearValue(NULL, "-porenet_update_tol"));
+  OK(PnNetworkSetBoundary(net, PN_SIDE_YMIN, PN_BC_PRESSURE, 1.0));
+  OK(PnNetworkSetUp(net));
+  OK(PnNetworkSolveTransient(net, 1e-6));
+  return net;
+}
+
 static void flips_repair_moderate_motion(void **state)
 {
   PnPack       pack;
@@ -245,12 +260,7 @@ static void flips_repair_moderate_motion(void **state)
   (void)state;
   OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 29, 0.02, &pack));
   OK(PetscMalloc1(pack.n, &moved));
-  OK(PetscOptionsSetValue(NULL, "-porenet_update_tol", "1e-12"));
-  net = network_on(&pack);
-  OK(PetscOptionsClearValue(NULL, "-porenet_update_tol"));
-  OK(PnNetworkSetBoundary(net, PN_SIDE_YMIN, PN_BC_PRESSURE, 1.0));
-  OK(PnNetworkSetUp(net));
-  OK(PnNetworkSolveTransient(net, 1e-6));
+  net = flipping_network(&pack);
   jitter(&pack, 3e-6, 4, moved);
   {
     /* the flipped pores share their previous volume and their brine: both
@@ -390,12 +400,7 @@ static void factor_follows_the_matrix(void **state)
   (void)state;
   OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 29, 0.02, &pack));
   OK(PetscMalloc1(pack.n, &moved));
-  OK(PetscOptionsSetValue(NULL, "-porenet_update_tol", "1e-12"));
-  net = network_on(&pack);
-  OK(PetscOptionsClearValue(NULL, "-porenet_update_tol"));
-  OK(PnNetworkSetBoundary(net, PN_SIDE_YMIN, PN_BC_PRESSURE, 1.0));
-  OK(PnNetworkSetUp(net));
-  OK(PnNetworkSolveTransient(net, 1e-6));
+  net = flipping_network(&pack);
   OK(MatDuplicate(net->A, MAT_COPY_VALUES, &A0));
   scale0 = net->matrix_scale;
   jitter(&pack, 3e-6, 4, moved);
