@@ -27,6 +27,7 @@
 typedef struct {
   PetscBool rate_mode;
   double    rate, p_ref, p_hold, at[2];
+  double    cavity; /* injector radius in mean grain diameters (0: one pore) */
   double    amount; /* isothermal gas amount as p V (Pa m^3) */
   PetscInt  entered, injector;
   double    injector_xy[2]; /* the injector pore's node at the last interval */
@@ -63,7 +64,10 @@ static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
   PetscCall(PetscOptionsBool("-gas_drained_all", "Every side of the sample holds the brine at 0 (default: only the top); breakthrough at any side", NULL, s->drained_all, &s->drained_all,
                              NULL));
   PetscCall(PetscOptionsRealArray("-gas_injector", "Injector position as fractions of the sample's width and height", NULL, s->at, &two, NULL));
+  PetscCall(PetscOptionsReal("-gas_injector_radius", "Injector: every pore within this many mean grain diameters of the position starts as gas, a borehole; 0: the nearest pore", NULL,
+                             s->cavity, &s->cavity, NULL));
   PetscOptionsEnd();
+  PetscCheck(s->cavity >= 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_injector_radius %g must be >= 0", s->cavity);
   PetscCheck(!strcmp(mode, "rate") || !strcmp(mode, "pressure"), dp->comm, PETSC_ERR_ARG_WRONG, "-gas_mode %s: expected rate or pressure", mode);
   s->rate_mode = !strcmp(mode, "rate") ? PETSC_TRUE : PETSC_FALSE;
   PetscCheck(s->rate > 0 && s->p_ref > 0, dp->comm, PETSC_ERR_ARG_OUTOFRANGE, "-gas_rate and -gas_reference_pressure must be positive");
@@ -125,6 +129,7 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
     const double *node;
     PetscInt      npore;
     double        best = PETSC_MAX_REAL, x, y;
+    PetscInt      borehole = 1;
     char          path[PETSC_MAX_PATH_LEN];
     PetscCall(DpOutputPath(dp, "gas_series.csv", path));
     x = dp->walls.pos[PN_SIDE_XMIN] + s->at[0] * (dp->walls.pos[PN_SIDE_XMAX] - dp->walls.pos[PN_SIDE_XMIN]);
@@ -136,6 +141,11 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
       if (d < best) best = d, s->injector = i;
     }
     PetscCall(PnNetworkSetPhase(dp->net, s->injector, PN_GAS));
+    for (PetscInt i = 0; i < npore && s->cavity > 0; i++)
+      if (i != s->injector && PetscSqr(node[2 * i] - x) + PetscSqr(node[2 * i + 1] - y) <= PetscSqr(s->cavity * (dp->rmin + dp->rmax))) {
+        PetscCall(PnNetworkSetPhase(dp->net, i, PN_GAS));
+        borehole++;
+      }
     s->injector_xy[0] = node[2 * s->injector];
     s->injector_xy[1] = node[2 * s->injector + 1];
     for (int side = 0; side < PN_NSIDES; side++) {
@@ -158,8 +168,9 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
     s->series = fopen(path, "w");
     PetscCheck(s->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
     fprintf(s->series, "t,p_gas,gas_pores,filling_pores,gas_volume,broken_bonds,entered,brine_change\n");
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "gas-injection: injector pore %" PetscInt_FMT " at (%.4g, %.4g) mm; %s\n", s->injector, 1e3 * node[2 * s->injector],
-                          1e3 * node[2 * s->injector + 1], s->rate_mode ? "constant rate" : "constant pressure"));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "gas-injection: injector pore %" PetscInt_FMT " at (%.4g, %.4g) mm (%" PetscInt_FMT " gas pores within %.4g mm); %s\n", s->injector,
+                          1e3 * node[2 * s->injector], 1e3 * node[2 * s->injector + 1], borehole, 1e3 * s->cavity * (dp->rmin + dp->rmax),
+                          s->rate_mode ? "constant rate" : "constant pressure"));
   }
   PetscFunctionReturn(0);
 }
@@ -306,7 +317,7 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
     l1    = 0.5 * (sxx + syy) + sqrt(0.25 * PetscSqr(sxx - syy) + sxy * sxy);
     l2    = 0.5 * (sxx + syy) - sqrt(0.25 * PetscSqr(sxx - syy) + sxy * sxy);
     angle = 90 - fabs(atan2(2 * sxy, sxx - syy) * 0.5 * 180 / M_PI); /* of the major axis from vertical */
-    PetscCall(count_branches(dp, s, 3 * (dp->rmin + dp->rmax), &branches));
+    PetscCall(count_branches(dp, s, (3 + s->cavity) * (dp->rmin + dp->rmax), &branches)); /* beyond the borehole */
     PetscCall(count_gas_throats(dp, &through_broken, &through_unbonded));
     {
       /* less the sample's mean translation (two servo walls let it drift) */
@@ -350,9 +361,10 @@ static PetscErrorCode restore(DpCoupler dp, void *ctx, hid_t g)
   PetscFunctionBeginUser;
   PetscCall(DpCheckpointReadBlob(g, "state", &saved, sizeof(saved)));
   PetscCheck(saved.rate_mode == s->rate_mode && saved.rate == s->rate && saved.p_hold == s->p_hold && saved.p_ref == s->p_ref && saved.burst_cap == s->burst_cap &&
-               saved.drained_all == s->drained_all && saved.at[0] == s->at[0] && saved.at[1] == s->at[1],
+               saved.drained_all == s->drained_all && saved.at[0] == s->at[0] && saved.at[1] == s->at[1] && saved.cavity == s->cavity,
              PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP,
-             "-dempore_restart: the checkpoint's gas options (-gas_mode, -gas_rate, -gas_pressure, -gas_reference_pressure, -gas_burst_cap, -gas_drained_all, -gas_injector) differ from these");
+             "-dempore_restart: the checkpoint's gas options (-gas_mode, -gas_rate, -gas_pressure, -gas_reference_pressure, -gas_burst_cap, -gas_drained_all, -gas_injector, "
+             "-gas_injector_radius) differ from these");
   *s = saved;
   PetscCall(PetscMalloc1(2 * dp->ngrain, &s->xy0));
   PetscCall(DpCheckpointReadBlob(g, "xy0", s->xy0, 2 * sizeof(double) * (size_t)dp->ngrain));
