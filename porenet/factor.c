@@ -173,8 +173,12 @@ PetscErrorCode PnFactorBuild(PnFactor f, Mat A, double scale)
     if (f->cm.lnz > 1.1 * f->lnz_ordered) cholmod_free_factor(&f->L, &f->cm);
   }
   if (!f->L) {
-    f->cm.nmethods = 0;
-    f->L           = cholmod_analyze(&S, &f->cm);
+    /* the ordering is kept, so the better of two (by fill) is worth its
+     * cost: METIS's left 12 % less memory than AMD's at 2e6 pores */
+    f->cm.nmethods           = 2;
+    f->cm.method[0].ordering = CHOLMOD_AMD;
+    f->cm.method[1].ordering = CHOLMOD_METIS;
+    f->L                     = cholmod_analyze(&S, &f->cm);
     PetscCall(check_cholmod(f, "analysis"));
     f->lnz_ordered = f->cm.lnz;
   }
