@@ -88,20 +88,18 @@ static PetscErrorCode set_gas_pressure(DpCoupler dp, GasInjection *s)
 /* Throats inside the gas region that the gas can pass, by how they
  * opened: a broken bond (fracturing) or never bonded (entered at the
  * aperture they had, capillary invasion). */
-static PetscErrorCode count_gas_throats(DpCoupler dp, PetscInt *broken, PetscInt *unbonded)
+static PetscErrorCode count_gas_throats(DpCoupler dp, const PetscBool *invaded, PetscInt *broken, PetscInt *unbonded)
 {
-  const PnPhase *phase;
-  PetscInt       nthroat;
+  PetscInt nthroat;
 
   PetscFunctionBeginUser;
   *broken = *unbonded = 0;
-  PetscCall(PnNetworkGetPhases(dp->net, &phase));
   PetscCall(PnNetworkGetSizes(dp->net, NULL, &nthroat));
   for (PetscInt t = 0; t < nthroat; t++) {
     PetscInt  p, q;
     PetscBool bonded, intact;
     PetscCall(PnNetworkGetThroatPores(dp->net, t, &p, &q));
-    if (q < 0 || phase[p] != PN_GAS || phase[q] != PN_GAS) continue;
+    if (q < 0 || !invaded[p] || !invaded[q]) continue;
     PetscCall(PnNetworkGetThroatBond(dp->net, t, &bonded, &intact));
     if (!bonded) (*unbonded)++;
     else if (!intact) (*broken)++;
@@ -152,8 +150,8 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
       PetscBool touches;
       if (side != PN_SIDE_YMAX && !s->drained_all) continue;
       PetscCall(PnNetworkGasAtSide(dp->net, (PnSide)side, &touches));
-      PetscCheck(!touches, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-gas_injector %g,%g: the injector pore touches the drained %s side; move it inside", s->at[0], s->at[1],
-                 PnSideNames[side]);
+      PetscCheck(!touches, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-gas_injector %g,%g%s: the injector's gas touches the drained %s side; move it inside", s->at[0], s->at[1],
+                 s->cavity > 0 ? " with -gas_injector_radius" : "", PnSideNames[side]);
     }
     s->amount = 0; /* the injector starts at the brine's pressure, 0 */
     PetscCall(set_gas_pressure(dp, s));
@@ -291,7 +289,8 @@ static PetscErrorCode count_branches(DpCoupler dp, const GasInjection *s, double
 }
 
 /* Shape of the invaded region: principal axes of the second moment of the
- * gas pore centres; and its branches. */
+ * invaded pores' centres (a borehole's own pores left out); and its
+ * branches. */
 static PetscErrorCode finish(DpCoupler dp, void *ctx)
 {
   GasInjection *s = (GasInjection *)ctx;
@@ -300,17 +299,25 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
   if (dp->rank == 0) {
     const PnPhase *phase;
     const double  *node;
-    PetscInt       npore, n = 0, branches = 0, broken = dp->nbroken - s->broken0, through_broken, through_unbonded;
+    PetscInt       npore, n = 0, invaded_pores, branches = 0, broken = dp->nbroken - s->broken0, through_broken, through_unbonded;
     double         mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0, l1, l2, angle, moved = 0;
+    PetscBool     *invaded;
     PetscCall(PnNetworkGetPhases(dp->net, &phase));
     PetscCall(PnNetworkGetSizes(dp->net, &npore, NULL));
     PetscCall(PnNetworkGetPoreNodes(dp->net, &node));
+    PetscCall(PetscMalloc1(npore, &invaded));
+    /* the gas the injection put there: beyond a borehole, whose pores
+     * started as gas */
+    for (PetscInt i = 0; i < npore; i++) {
+      const double r2 = PetscSqr(node[2 * i] - node[2 * s->injector]) + PetscSqr(node[2 * i + 1] - node[2 * s->injector + 1]);
+      invaded[i]      = phase[i] == PN_GAS && (s->cavity == 0 || r2 > PetscSqr(s->cavity * (dp->rmin + dp->rmax))) ? PETSC_TRUE : PETSC_FALSE;
+      if (invaded[i]) mx += node[2 * i], my += node[2 * i + 1], n++;
+    }
+    invaded_pores = s->cavity > 0 ? n : n - 1; /* without a borehole, less the injector pore */
+    mx /= PetscMax(n, 1);
+    my /= PetscMax(n, 1);
     for (PetscInt i = 0; i < npore; i++)
-      if (phase[i] == PN_GAS) mx += node[2 * i], my += node[2 * i + 1], n++;
-    mx /= n;
-    my /= n;
-    for (PetscInt i = 0; i < npore; i++)
-      if (phase[i] == PN_GAS) {
+      if (invaded[i]) {
         const double dx = node[2 * i] - mx, dy = node[2 * i + 1] - my;
         sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
       }
@@ -318,7 +325,8 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
     l2    = 0.5 * (sxx + syy) - sqrt(0.25 * PetscSqr(sxx - syy) + sxy * sxy);
     angle = 90 - fabs(atan2(2 * sxy, sxx - syy) * 0.5 * 180 / M_PI); /* of the major axis from vertical */
     PetscCall(count_branches(dp, s, (3 + s->cavity) * (dp->rmin + dp->rmax), &branches)); /* beyond the borehole */
-    PetscCall(count_gas_throats(dp, &through_broken, &through_unbonded));
+    PetscCall(count_gas_throats(dp, invaded, &through_broken, &through_unbonded));
+    PetscCall(PetscFree(invaded));
     {
       /* less the sample's mean translation (two servo walls let it drift) */
       double ux = 0, uy = 0;
@@ -333,7 +341,8 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
     PetscCall(PetscPrintf(PETSC_COMM_SELF,
                           "axis_angle_deg=%.4g aspect_ratio=%.4g branches=%" PetscInt_FMT " broken_bonds=%" PetscInt_FMT " invaded_pores=%" PetscInt_FMT
                           " breakthrough=%d entered=%" PetscInt_FMT " bonds_per_pore=%.4g displacement_over_d=%.4g bond_opened_fraction=%.4g brine_balance=%.3g capped_bursts=%" PetscInt_FMT "\n",
-                          angle, l2 > 0 ? sqrt(l1 / l2) : INFINITY, branches, broken, n - 1, s->breakthrough ? 1 : 0, s->entered, n > 1 ? (double)broken / (n - 1) : 0.0, moved,
+                          angle, l2 > 0 ? sqrt(l1 / l2) : INFINITY, branches, broken, invaded_pores, s->breakthrough ? 1 : 0, s->entered,
+                          invaded_pores > 0 ? (double)broken / invaded_pores : 0.0, moved,
                           through_broken + through_unbonded ? (double)through_broken / (through_broken + through_unbonded) : 0.0, s->brine_error, s->capped));
   }
   PetscFunctionReturn(0);
