@@ -22,7 +22,14 @@ PetscErrorCode DpCheckpointWriteBlob(hid_t g, const char *name, const void *data
 
 PetscErrorCode DpCheckpointReadBlob(hid_t g, const char *name, void *data, size_t size)
 {
-  return PnH5ReadDataset(g, name, H5T_NATIVE_UCHAR, size, data);
+  size_t n;
+
+  PetscFunctionBeginUser;
+  PetscCall(PnH5DatasetSize(g, name, &n));
+  PetscCheck(n == size, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "checkpoint: %s holds %zu bytes where this dempore keeps %zu: it was written by another version; restart with the build that wrote it", name, n,
+             size);
+  PetscCall(PnH5ReadDataset(g, name, H5T_NATIVE_UCHAR, size, data));
+  PetscFunctionReturn(0);
 }
 
 /* The coupler's scalars, in this order in the file's "scalars". */
