@@ -507,9 +507,11 @@ static PetscErrorCode step(DpCoupler dp, long ntimestep, double **fext)
     for (int s = 0; s < PN_NSIDES; s++) {
       const double inside = (s % 2 ? -1 : 1) * (at.x[i][s / 2] - dp->walls.pos[s]);
       PetscCheck(inside > 0, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
-                 "grain %d went through the %s wall at DEM step %ld (%g m beyond it, speed %g m/s); the last frame in %s is intact. "
-                 "With stiff brine a coupling interval longer than the sample's undrained response (-coupler_interval) does this",
-                 at.tag[i], PnSideNames[s], ntimestep, -inside, hypot(at.v[i][0], at.v[i][1]), dp->h5path);
+                 "grain %d went through the %s wall at DEM step %ld (%g m beyond it, speed %g m/s; the pore pressures pushed it with %g N at the last "
+                 "coupling); the last frame in %s is intact. With stiff brine a coupling interval longer than the sample's undrained response "
+                 "(-coupler_interval) does this",
+                 at.tag[i], PnSideNames[s], ntimestep, -inside, hypot(at.v[i][0], at.v[i][1]),
+                 dp->flow ? hypot(dp->pore_force[2 * (at.tag[i] - 1)], dp->pore_force[2 * (at.tag[i] - 1) + 1]) : 0.0, dp->h5path);
     }
   for (int s = 0; s < PN_NSIDES; s++)
     PetscCheck((s % 2 ? -1 : 1) * (dp->walls.pos[s] - dp->dem_box[s]) > dp->rmax, dp->comm, PETSC_ERR_NOT_CONVERGED,
