@@ -299,7 +299,7 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
   char      model[64], bc[64];
   double    box[4];
   PetscInt  nbox = 4;
-  PetscBool set;
+  PetscBool set, follow;
   double    mu = net->mu, Kf = net->Kf, h = net->h;
 
   PetscFunctionBeginUser;
@@ -351,16 +351,16 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
   PetscCall(PetscOptionsInt("-porenet_pc_reuse", "Reuse the preconditioner for at most this many solves (rebuilt sooner when reuse stops paying, and when the pores are renumbered); -1: a factorisation until it stops paying, others 10", NULL,
                             net->pc_reuse_max, &net->pc_reuse_max, NULL));
   {
-    PetscBool use = net->factor ? PETSC_TRUE : PETSC_FALSE, pc_type;
+    PetscBool pc_type;
+    follow = net->factor ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PetscOptionsBool("-porenet_factor_updates",
-                               "Precondition CG with a CHOLMOD factor that follows the matrix by rank updates where a conductance or a row sum moved far from it (instead of -pc_type)", NULL, use, &use, NULL));
+                               "Precondition CG with a CHOLMOD factor that follows the matrix by rank updates where a conductance or a row sum moved far from it (instead of -pc_type)", NULL, follow, &follow, NULL));
     PetscCall(PetscOptionsReal("-porenet_factor_update_tol", "With -porenet_factor_updates: a term that moved by more than this fraction is updated in the factor (CG's condition number stays below (1+tol)/(1-tol))", NULL,
                                net->factor_tol, &net->factor_tol, NULL));
     PetscCheck(net->factor_tol > 0 && net->factor_tol < 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_factor_update_tol %g must lie between 0 and 1", net->factor_tol);
     PetscCall(PetscOptionsHasName(NULL, NULL, "-pc_type", &pc_type));
-    PetscCheck(!(use && pc_type), PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-porenet_factor_updates chooses the preconditioner: drop -pc_type");
-    PetscCheck(use || !net->factor, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "-porenet_factor_updates cannot be turned off on a network that uses it");
-    if (use && !net->factor) net->factor_requested = PETSC_TRUE;
+    PetscCheck(!(follow && pc_type), PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-porenet_factor_updates chooses the preconditioner: drop -pc_type");
+    PetscCheck(follow || !net->factor, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "-porenet_factor_updates cannot be turned off on a network that uses it");
   }
   PetscOptionsEnd();
   PetscCheck(net->hull_max_gap > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_hull_max_gap must be positive");
@@ -370,10 +370,7 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
   PetscCheck(net->cpar.min_gap >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-porenet_min_gap must be >= 0");
   PetscCall(apply_parameters(net));
   PetscCall(KSPSetFromOptions(net->ksp));
-  if (net->factor_requested) {
-    PetscCall(PnNetworkUseFactorUpdates(net));
-    net->factor_requested = PETSC_FALSE;
-  }
+  if (follow && !net->factor) PetscCall(PnNetworkUseFactorUpdates(net)); /* the KSP has read its own options */
   {
     /* the unpreconditioned norm is CG's; other methods keep their own
      * unless -ksp_norm_type says otherwise */

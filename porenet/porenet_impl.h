@@ -99,7 +99,6 @@ struct _p_PnNetwork {
   PetscLogDouble pc_setup_flops, pc_solve_flops, pc_excess_flops; /* the reuse rule's costs (solve.c) */
   PnFactor  factor;        /* -porenet_factor_updates: CG's preconditioner, followed by rank updates (factor.c) */
   double    factor_tol;    /* -porenet_factor_update_tol */
-  PetscBool factor_requested; /* set by the options, acted on after KSPSetFromOptions */
   PetscInt  factor_changes; /* terms the last solve brought into the factor */
   double    matrix_scale;  /* the assembled matrix is the physical one divided by this */
   PetscInt  last_iterations;

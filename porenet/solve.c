@@ -600,7 +600,7 @@ PetscErrorCode PnNetworkUseFactorUpdates(PnNetwork net)
   PC pc;
 
   PetscFunctionBeginUser;
-  if (!net->factor) PetscCall(PnFactorCreate(&net->factor));
+  PetscCall(PnFactorCreate(&net->factor));
   PetscCall(KSPGetPC(net->ksp, &pc));
   PetscCall(PCSetType(pc, PCSHELL));
   PetscCall(PCShellSetContext(pc, net));
