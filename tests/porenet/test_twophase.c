@@ -414,6 +414,18 @@ static void invade_step(PnNetwork net, const PnDisk *d0, int k, PnDisk *d)
   OK(PnNetworkSolveTransient(net, 1e-4));
 }
 
+/* A network of 500 disks with gas at 5e4 Pa in its middle pore; d0 the
+ * disks as set up, d room for moved ones (the caller frees both). */
+static PnNetwork gas_network(PnDisk **d0, PnDisk **d)
+{
+  PnNetwork net = random_network(500, 4, 0, NULL);
+  OK(PetscMalloc2(net->ngrain, d0, net->ngrain, d));
+  OK(PetscArraycpy(*d0, net->grain, net->ngrain));
+  OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
+  OK(PnNetworkSetGasPressure(net, 5e4));
+  return net;
+}
+
 /* Remeshing keeps the brine: while the disks stir and cells flip, with
  * gas and filling pores among the flipped ones, the brine in the network
  * plus what has left it stays what it was, to the solver's tolerance (the
@@ -421,16 +433,12 @@ static void invade_step(PnNetwork net, const PnDisk *d0, int k, PnDisk *d)
  * storage term's form matters too). */
 static void remeshing_conserves_brine(void **state)
 {
-  PnNetwork net = random_network(500, 4, 0, NULL);
   PnDisk   *d0, *d;
+  PnNetwork net = gas_network(&d0, &d);
   double    W0, O0, W, O, V, worst = 0;
   PetscInt  flips = 0, mixed = 0;
   (void)state;
-  OK(PetscMalloc2(net->ngrain, &d0, net->ngrain, &d));
-  OK(PetscArraycpy(d0, net->grain, net->ngrain));
   OK(KSPSetTolerances(net->ksp, 1e-12, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
-  OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
-  OK(PnNetworkSetGasPressure(net, 5e4));
   OK(PnNetworkGetBrineVolume(net, &W0, &O0));
   for (int k = 1; k <= 60; k++) {
     PnUpdateInfo info;
@@ -458,15 +466,11 @@ static void remeshing_conserves_brine(void **state)
  * the brine held plus what has left changes by round-off in each update. */
 static void retriangulation_conserves_brine(void **state)
 {
-  PnNetwork net = random_network(500, 4, 0, NULL);
   PnDisk   *d0, *d;
+  PnNetwork net     = gas_network(&d0, &d);
   PetscInt  rebuilt = 0;
   double    worst   = 0;
   (void)state;
-  OK(PetscMalloc2(net->ngrain, &d0, net->ngrain, &d));
-  OK(PetscArraycpy(d0, net->grain, net->ngrain));
-  OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
-  OK(PnNetworkSetGasPressure(net, 5e4));
   for (int k = 1; k <= 10; k++) invade_step(net, d0, k, d);
   for (int jump = 1; jump <= 5; jump++) {
     PnUpdateInfo info;
@@ -499,15 +503,11 @@ static void retriangulation_conserves_brine(void **state)
  * to the last bit, while the disks move and the gas invades. */
 static void checkpoint_continues_identically(void **state)
 {
-  PnNetwork net = random_network(500, 4, 0, NULL), copy;
   PnDisk   *d0, *d;
+  PnNetwork net = gas_network(&d0, &d), copy;
   hid_t     fapl, file, g;
   PetscInt  flips = 0;
   (void)state;
-  OK(PetscMalloc2(net->ngrain, &d0, net->ngrain, &d));
-  OK(PetscArraycpy(d0, net->grain, net->ngrain));
-  OK(PnNetworkSetPhase(net, net->npore / 2, PN_GAS));
-  OK(PnNetworkSetGasPressure(net, 5e4));
   for (int k = 1; k <= 20; k++) invade_step(net, d0, k, d);
   fapl = H5Pcreate(H5P_FILE_ACCESS);
   assert_true(H5Pset_fapl_core(fapl, 1 << 20, 0) >= 0); /* in memory */
