@@ -77,6 +77,12 @@ static PetscErrorCode set_from_options(DpCoupler dp, void *ctx)
   PetscFunctionReturn(0);
 }
 
+/* The borehole's radius (m); 0 without one. */
+static double borehole_radius(const DpCoupler dp, const GasInjection *s)
+{
+  return s->cavity * (dp->rmin + dp->rmax);
+}
+
 static PetscErrorCode set_gas_pressure(DpCoupler dp, GasInjection *s)
 {
   PetscFunctionBeginUser;
@@ -140,7 +146,7 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
     }
     PetscCall(PnNetworkSetPhase(dp->net, s->injector, PN_GAS));
     for (PetscInt i = 0; i < npore && s->cavity > 0; i++)
-      if (i != s->injector && PetscSqr(node[2 * i] - x) + PetscSqr(node[2 * i + 1] - y) <= PetscSqr(s->cavity * (dp->rmin + dp->rmax))) {
+      if (i != s->injector && PetscSqr(node[2 * i] - x) + PetscSqr(node[2 * i + 1] - y) <= PetscSqr(borehole_radius(dp, s))) {
         PetscCall(PnNetworkSetPhase(dp->net, i, PN_GAS));
         borehole++;
       }
@@ -167,7 +173,7 @@ static PetscErrorCode start(DpCoupler dp, void *ctx)
     PetscCheck(s->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
     fprintf(s->series, "t,p_gas,gas_pores,filling_pores,gas_volume,broken_bonds,entered,brine_change\n");
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "gas-injection: injector pore %" PetscInt_FMT " at (%.4g, %.4g) mm (%" PetscInt_FMT " gas pores within %.4g mm); %s\n", s->injector,
-                          1e3 * node[2 * s->injector], 1e3 * node[2 * s->injector + 1], borehole, 1e3 * s->cavity * (dp->rmin + dp->rmax),
+                          1e3 * node[2 * s->injector], 1e3 * node[2 * s->injector + 1], borehole, 1e3 * borehole_radius(dp, s),
                           s->rate_mode ? "constant rate" : "constant pressure"));
   }
   PetscFunctionReturn(0);
@@ -310,7 +316,7 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
      * started as gas */
     for (PetscInt i = 0; i < npore; i++) {
       const double r2 = PetscSqr(node[2 * i] - node[2 * s->injector]) + PetscSqr(node[2 * i + 1] - node[2 * s->injector + 1]);
-      invaded[i]      = phase[i] == PN_GAS && (s->cavity == 0 || r2 > PetscSqr(s->cavity * (dp->rmin + dp->rmax))) ? PETSC_TRUE : PETSC_FALSE;
+      invaded[i]      = phase[i] == PN_GAS && (s->cavity == 0 || r2 > PetscSqr(borehole_radius(dp, s))) ? PETSC_TRUE : PETSC_FALSE;
       if (invaded[i]) mx += node[2 * i], my += node[2 * i + 1], n++;
     }
     invaded_pores = s->cavity > 0 ? n : n - 1; /* without a borehole, less the injector pore */
@@ -324,7 +330,7 @@ static PetscErrorCode finish(DpCoupler dp, void *ctx)
     l1    = 0.5 * (sxx + syy) + sqrt(0.25 * PetscSqr(sxx - syy) + sxy * sxy);
     l2    = 0.5 * (sxx + syy) - sqrt(0.25 * PetscSqr(sxx - syy) + sxy * sxy);
     angle = 90 - fabs(atan2(2 * sxy, sxx - syy) * 0.5 * 180 / M_PI); /* of the major axis from vertical */
-    PetscCall(count_branches(dp, s, (3 + s->cavity) * (dp->rmin + dp->rmax), &branches)); /* beyond the borehole */
+    PetscCall(count_branches(dp, s, borehole_radius(dp, s) + 3 * (dp->rmin + dp->rmax), &branches)); /* beyond the borehole */
     PetscCall(count_gas_throats(dp, invaded, &through_broken, &through_unbonded));
     PetscCall(PetscFree(invaded));
     {
