@@ -134,6 +134,53 @@ static void exterior_regions(PnNetwork net, double cells_area)
   }
 }
 
+/* A grain at an obtuse corner nearer to the opposite edge than its radius
+ * reaches past that edge: in a sliver of nearly collinear grains its
+ * sector is half a disk in a cell of no area, and the cell's swept volume
+ * is -pi r^2 h / 2. That circular segment lies in the cell across the
+ * edge, so it moves there: every pore's swept volume is then its cell less
+ * the grain area inside it, a sliver's about zero. (Bookkeeping the brine
+ * on -pi r^2 h / 2 handed a sealed sliver 500 times its capacity in one
+ * coupling, 1.2e12 Pa.) Beyond a hull edge the segment lies in the outer
+ * region: the same pore's with -porenet_outer_regions, untracked without.
+ * The segment lies within the corner's sector only when its chord falls
+ * between the two other centres and neither centre is inside the disk;
+ * otherwise the sector does not reach past the edge, so the area is
+ * continuous as corners change. */
+static void corner_leaks(PnNetwork net)
+{
+  PetscArrayzero(net->corner_leak, net->ncorner);
+  PetscArrayzero(net->corner_dleak, 6 * net->ncorner);
+  for (PetscInt p = 0; p < net->npore; p++) {
+    const PetscInt s = net->cell_ptr[p];
+    if (net->cell_ptr[p + 1] - s != 3) continue;
+    for (PetscInt k = 0; k < 3; k++) {
+      const PnDisk  *b = &net->grain[net->cell_grain[s + k]], *n1 = &net->grain[net->cell_grain[s + (k + 1) % 3]], *n2 = &net->grain[net->cell_grain[s + (k + 2) % 3]];
+      const PetscInt to = PnLeakRecipient(net, p, s + k);
+      const double   ex = n2->x - n1->x, ey = n2->y - n1->y, L = PetscSqrtReal(ex * ex + ey * ey);
+      const double   nu[2] = {-ey / L, ex / L}; /* toward b: the cell is counter-clockwise */
+      const double   bx = b->x - n1->x, by = b->y - n1->y, d = bx * nu[0] + by * nu[1], t = (bx * ex + by * ey) / (L * L), r = b->r;
+      double         chord, *g = &net->corner_dleak[6 * (s + k)];
+      if (to < 0 && net->outer_regions) continue;
+      if (PetscAbsReal(d) >= r || t <= 0 || t >= 1 || bx * bx + by * by < r * r || PetscSqr(b->x - n2->x) + PetscSqr(b->y - n2->y) < r * r) continue;
+      chord                  = 2 * PetscSqrtReal(r * r - d * d);
+      net->corner_leak[s + k] = r * r * PetscAcosReal(d / r) - 0.5 * d * chord;
+      /* dS/dd = -chord; d moves with b along nu, with the edge by the lever rule */
+      for (int i = 0; i < 2; i++) {
+        g[i]     = -chord * nu[i];
+        g[2 + i] = chord * (1 - t) * nu[i];
+        g[4 + i] = chord * t * nu[i];
+      }
+      net->pore_area[p] += net->corner_leak[s + k];
+      net->pore_swept[p] += net->corner_leak[s + k] * net->h;
+      if (to >= 0) {
+        net->pore_area[to] -= net->corner_leak[s + k];
+        net->pore_swept[to] -= net->corner_leak[s + k] * net->h;
+      }
+    }
+  }
+}
+
 PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
 {
   const double min_length = 1e-2 * net->r_mean, min_area = 1e-6 * net->r_mean * net->r_mean;
@@ -178,6 +225,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     net->pore_swept[p]        = net->pore_area[p] * net->h;
     cells_area += 0.5 * area2;
   }
+  corner_leaks(net);
   /* Overlapping neighbours: both sectors covered the half-lens inside the
    * cell, so it was subtracted twice. */
   for (PetscInt t = 0; t < net->nthroat; t++) {

@@ -54,6 +54,11 @@ struct _p_PnNetwork {
   double *throat_dir;    /* unit vector a -> b, 2 per throat */
   double *corner_force;  /* force per unit p h on the corner's grain, 2 per corner */
   double *corner_dswept; /* d(swept area of the cell) / d(the corner grain's centre), 2 per corner (undrained.c) */
+  /* The corner grain's circular segment beyond the opposite edge of a
+   * triangular cell (geometry.c, corner_leaks): its area, and its gradient
+   * with respect to the centres of the corner's grain, the next and the
+   * previous corner's (6 per corner) */
+  double *corner_leak, *corner_dleak;
   PetscBool dswept_valid; /* corner_dswept is of the present geometry */
   /* undrained split between solves (undrained.c): pressures, each pore's
    * swept volume change at the last step, scratch; valid until a solve */
@@ -169,6 +174,15 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc);
 PetscErrorCode PnNetworkFreeSolver(PnNetwork net);
 /* What compression puts into brine pore i at its present pressure and
  * volume beyond its swept volume. */
+/* Where the segment of corner c (of pore p, a triangle) lies: the pore
+ * across the corner's opposite edge, or -1 - side beyond a hull edge. */
+static inline PetscInt PnLeakRecipient(const PnNetwork net, PetscInt p, PetscInt c)
+{
+  const PetscInt  s = net->cell_ptr[p];
+  const PnThroat *th = &net->throat[net->corner_throat_next[s + (c - s + 1) % 3]];
+  return th->p == p ? th->q : th->p;
+}
+
 static inline double PnStoredByCompression(const PnNetwork net, PetscInt i)
 {
   return net->Kf < PETSC_INFINITY ? net->pore_volume[i] * net->pressure[i] / net->Kf : 0;

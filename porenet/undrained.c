@@ -9,8 +9,9 @@
  * The swept volume change is taken to first order in the displacements,
  * with the exact gradient of each cell's swept area (cell polygon minus
  * the grains' sectors) with respect to its grain centres, cached per
- * update. Hull pores' outer regions (-porenet_outer_regions) are not in
- * the gradient. */
+ * update, with the grains' segments past an opposite edge (geometry.c).
+ * Hull pores' outer regions (-porenet_outer_regions) are not in the
+ * gradient. */
 #include "porenet_impl.h"
 
 /* d(swept area of each cell) / d(centre of each of its grains), 2 per corner. */
@@ -39,6 +40,11 @@ static PetscErrorCode swept_gradient(PnNetwork net)
       G[2 * next + 1] -= sector * dtn[1];
       G[2 * prev] -= sector * dtp[0];
       G[2 * prev + 1] -= sector * dtp[1];
+      /* plus the corner grain's segment past the opposite edge (triangles) */
+      for (PetscInt j = 0; j < 3 && m == 3; j++) {
+        G[2 * ((k + j) % 3)] += net->corner_dleak[6 * (s + k) + 2 * j];
+        G[2 * ((k + j) % 3) + 1] += net->corner_dleak[6 * (s + k) + 2 * j + 1];
+      }
     }
   }
   net->dswept_valid = PETSC_TRUE;
@@ -68,6 +74,19 @@ PetscErrorCode PnNetworkGetLinearSweptChange(PnNetwork net, const PnDisk *disks,
     }
     dV[i] = d * net->h;
   }
+  /* the segments taken from the pores across (corner_leaks) */
+  for (PetscInt i = 0; i < net->npore; i++)
+    for (PetscInt c = net->cell_ptr[i]; c < net->cell_ptr[i + 1]; c++) {
+      const PetscInt s = net->cell_ptr[i];
+      PetscInt       to;
+      double         d = 0;
+      if (net->corner_leak[c] == 0 || (to = PnLeakRecipient(net, i, c)) < 0) continue;
+      for (PetscInt j = 0; j < 3; j++) {
+        const PetscInt g = net->cell_grain[s + (c - s + j) % 3];
+        d += net->corner_dleak[6 * c + 2 * j] * (disks[g].x - net->grain[g].x) + net->corner_dleak[6 * c + 2 * j + 1] * (disks[g].y - net->grain[g].y);
+      }
+      dV[to] -= d * net->h;
+    }
   PetscFunctionReturn(0);
 }
 

@@ -158,6 +158,69 @@ static void single_pore_force(void **state)
   OK(PnNetworkDestroy(&net));
 }
 
+/* A sliver on the hull: B just inside the hull edge A-C reaches past it.
+ * Each pore's swept area is its cell less the grain area inside it, by
+ * sampling (no overlaps here, so that is the exact pore space), where
+ * whole sectors would give the sliver -pi r^2 / 2. The pressure on B's
+ * arc inside the sliver, and the held side's 0 beyond the edge, give B's
+ * force, also by sampling. */
+static void sliver_cell(void **state)
+{
+  const double r = 1.0, P = 2.0, eps = 2e-3;
+  PnDisk       disk[4] = {{-2.2, 0, r}, {0, -0.3, r}, {2.2, 0, r}, {0, -2.8, r}};
+  PnNetwork    net;
+  double       press[3], f[8], fb[2] = {0, 0};
+  PetscInt     sliver = -1;
+  (void)state;
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, 4, disk));
+  for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
+  net->hull_max_gap = 10; /* keep the sliver, whose hull throat is 1.2 diameters wide */
+  OK(PnNetworkSetUp(net));
+  assert_int_equal(net->npore, 3);
+  for (PetscInt p = 0; p < net->npore; p++) {
+    const PnDisk *c[3];
+    double        sampled = 0, xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+    for (int k = 0; k < 3; k++) {
+      c[k] = &disk[net->cell_grain[net->cell_ptr[p] + k]];
+      xmin = PetscMin(xmin, c[k]->x), xmax = PetscMax(xmax, c[k]->x), ymin = PetscMin(ymin, c[k]->y), ymax = PetscMax(ymax, c[k]->y);
+    }
+    for (double x = xmin + eps / 2; x < xmax; x += eps)
+      for (double y = ymin + eps / 2; y < ymax; y += eps) {
+        PetscBool in = PETSC_TRUE;
+        for (int k = 0; k < 3 && in; k++) {
+          const PnDisk *a = c[k], *b = c[(k + 1) % 3];
+          if ((b->x - a->x) * (y - a->y) - (b->y - a->y) * (x - a->x) < 0) in = PETSC_FALSE;
+        }
+        for (int g = 0; g < 4 && in; g++)
+          if (PetscSqr(x - disk[g].x) + PetscSqr(y - disk[g].y) < r * r) in = PETSC_FALSE;
+        sampled += in ? eps * eps : 0;
+      }
+    print_message("pore %d: swept area %.5f, cell less grains by sampling %.5f\n", (int)p, net->pore_swept[p] / net->h, sampled);
+    assert_true(fabs(net->pore_swept[p] / net->h - sampled) < 5 * eps);
+    for (int k = 0; k < 3; k++)
+      if (c[k] == &disk[1] && fabs(c[(k + 1) % 3]->y) < 1e-12 && fabs(c[(k + 2) % 3]->y) < 1e-12) sliver = p;
+  }
+  assert_true(sliver >= 0);
+  for (PetscInt p = 0; p < 3; p++) press[p] = p == sliver ? P : 0;
+  OK(PnNetworkSetPressures(net, press));
+  OK(PnNetworkComputeForces(net, f));
+  /* B's arc: above y = 0 it faces the held side, below it the sliver
+   * between the rays to A and C, the other pores elsewhere */
+  for (int k = 0; k < 200000; k++) {
+    const double a = 2 * M_PI * (k + 0.5) / 200000, x = disk[1].x + r * cos(a), y = disk[1].y + r * sin(a), ds = 2 * M_PI * r / 200000;
+    const double toA = (disk[0].x - disk[1].x) * (y - disk[1].y) - (disk[0].y - disk[1].y) * (x - disk[1].x);
+    const double toC = (disk[2].x - disk[1].x) * (y - disk[1].y) - (disk[2].y - disk[1].y) * (x - disk[1].x);
+    if (y < 0 && toA <= 0 && toC >= 0) {
+      fb[0] -= P * net->h * cos(a) * ds;
+      fb[1] -= P * net->h * sin(a) * ds;
+    }
+  }
+  print_message("force on the sliver's middle grain: (%.6f, %.6f), by sampling its arc (%.6f, %.6f)\n", f[2], f[3], fb[0], fb[1]);
+  assert_true(fabs(f[2] - fb[0]) < 1e-4 && fabs(f[3] - fb[1]) < 1e-4);
+  OK(PnNetworkDestroy(&net));
+}
+
 static PetscErrorCode setup_disks(PetscInt n, const PnDisk *d)
 {
   PnNetwork      net;
@@ -196,7 +259,7 @@ int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(square_lattice_cells), cmocka_unit_test(triangular_lattice_cells), cmocka_unit_test(overlap_correction),
-    cmocka_unit_test(uniform_pressure_zero_force), cmocka_unit_test(single_pore_force), cmocka_unit_test(swept_volume_follows_bulk), cmocka_unit_test(degenerate_input),
+    cmocka_unit_test(uniform_pressure_zero_force), cmocka_unit_test(single_pore_force), cmocka_unit_test(sliver_cell), cmocka_unit_test(swept_volume_follows_bulk), cmocka_unit_test(degenerate_input),
   };
   return RUN(tests);
 }
