@@ -56,6 +56,7 @@ PetscErrorCode PnNetworkCheckpoint(PnNetwork net, hid_t g)
   dims[0] = (hsize_t)net->nbond;
   PetscCall(PnH5WriteDataset(g, "bond_intact", H5T_NATIVE_UCHAR, 1, dims, intact, "per bond, sorted by grain pair"));
   PetscCall(PetscFree(intact));
+  PetscCall(PnH5WriteScalarAttribute(g, "swept_measure", PN_SWEPT_MEASURE));
   PetscCall(PnH5WriteScalarAttribute(g, "gas_pressure", net->gas_pressure));
   PetscCall(PnH5WriteScalarAttribute(g, "gas_amount", net->gas_amount));
   PetscCall(PnH5WriteScalarAttribute(g, "brine_outflow", net->brine_outflow));
@@ -121,6 +122,14 @@ PetscErrorCode PnNetworkSetUpFromCheckpoint(PnNetwork net, hid_t g)
     for (PetscInt t = 0; t < net->nthroat; t++)
       PetscCheck(net->throat[t].a >= 0 && net->throat[t].a < net->ngrain && net->throat[t].b >= 0 && net->throat[t].b < net->ngrain && net->throat[t].q >= -PN_NSIDES,
                  PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "checkpoint: throat %" PetscInt_FMT " names a grain or side that does not exist", t);
+  }
+  {
+    /* the volume history is of the swept volumes as they were measured then */
+    double measure = 1;
+    if (H5Aexists(g, "swept_measure") > 0) PetscCall(PnH5ReadScalarAttribute(g, "swept_measure", &measure));
+    PetscCheck(measure == PN_SWEPT_MEASURE, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+               "checkpoint: written when swept volumes were measured otherwise (version %g, this build %d: a grain's part past a cell's edge now counts in the cell across), so its volume history would be a false brine source; restart with the build that wrote it",
+               measure, PN_SWEPT_MEASURE);
   }
   PetscCall(PnNetworkLinkThroats(net));
   PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE));

@@ -127,6 +127,9 @@ static void exterior_regions(PnNetwork net, double cells_area)
     double          area;
     if (th->q >= 0) continue;
     area = scale * net->exterior_area[2 * t] - net->exterior_area[2 * t + 1];
+    /* less the part of the grain facing this edge that reaches past it (corner_leaks) */
+    for (PetscInt c = net->cell_ptr[th->p]; c < net->cell_ptr[th->p + 1]; c++)
+      if (net->corner_leak[c] > 0 && PnLeakRecipient(net, th->p, c) == th->q) area -= net->corner_leak[c];
     /* grains across the box side can cover more than the region: the
      * capacity stays positive, the swept volume keeps the true change */
     net->pore_volume[th->p] += PetscMax(area, 0) * net->h;
@@ -134,48 +137,76 @@ static void exterior_regions(PnNetwork net, double cells_area)
   }
 }
 
+/* The part of disk b past the line n1 -> n2 (b on its left) that lies
+ * within b's corner, between the rays to n1 and n2: the disk's chord on
+ * the line clipped to the edge, a sector less the triangle it spans.
+ * Optionally the integral of b's outward normal over that arc. */
+static double segment_past(const PnDisk *b, const double n1[2], const double n2[2], double arc[2])
+{
+  const double ex = n2[0] - n1[0], ey = n2[1] - n1[1], L = PetscSqrtReal(ex * ex + ey * ey), u[2] = {ex / L, ey / L};
+  const double bx = b->x - n1[0], by = b->y - n1[1], d = u[0] * by - u[1] * bx, f = bx * u[0] + by * u[1], r = b->r;
+  double       half, lo, hi, v1[2], v2[2], cross, l1, l2;
+  if (arc) arc[0] = arc[1] = 0;
+  if (d <= 0 || d >= r) return 0; /* d <= 0: an inverted cell, which the repair removes first */
+  half = PetscSqrtReal(r * r - d * d);
+  lo   = PetscMax(f - half, 0);
+  hi   = PetscMin(f + half, L);
+  if (lo >= hi) return 0;
+  v1[0] = lo * u[0] - bx, v1[1] = lo * u[1] - by;
+  v2[0] = hi * u[0] - bx, v2[1] = hi * u[1] - by;
+  cross = v1[0] * v2[1] - v1[1] * v2[0];
+  if (arc) {
+    l1 = PetscSqrtReal(v1[0] * v1[0] + v1[1] * v1[1]), l2 = PetscSqrtReal(v2[0] * v2[0] + v2[1] * v2[1]);
+    arc[0] = r * (v2[1] / l2 - v1[1] / l1);
+    arc[1] = r * (v1[0] / l1 - v2[0] / l2);
+  }
+  return 0.5 * r * r * PetscAtan2Real(cross, v1[0] * v2[0] + v1[1] * v2[1]) - 0.5 * cross;
+}
+
 /* A grain at an obtuse corner nearer to the opposite edge than its radius
  * reaches past that edge: in a sliver of nearly collinear grains its
  * sector is half a disk in a cell of no area, and the cell's swept volume
- * is -pi r^2 h / 2. That circular segment lies in the cell across the
- * edge, so it moves there: every pore's swept volume is then its cell less
- * the grain area inside it, a sliver's about zero. (Bookkeeping the brine
- * on -pi r^2 h / 2 handed a sealed sliver 500 times its capacity in one
- * coupling, 1.2e12 Pa.) Beyond a hull edge the segment lies in the outer
- * region: the same pore's with -porenet_outer_regions, untracked without.
- * The segment lies within the corner's sector only when its chord falls
- * between the two other centres and neither centre is inside the disk;
- * otherwise the sector does not reach past the edge, so the area is
- * continuous as corners change. */
+ * is -pi r^2 h / 2. That part lies in the cell across the edge, so it
+ * moves there: every pore's swept volume is then its cell less the grain
+ * area inside it, a sliver's about zero. (Bookkeeping the brine on
+ * -pi r^2 h / 2 handed a sealed sliver 500 times its capacity in one
+ * coupling, 1.2e12 Pa.) Beyond a hull edge the part lies in the outer
+ * region: the same pore's with -porenet_outer_regions (exterior_regions
+ * takes it from there), untracked without. Clipped to the edge, the area
+ * is continuous also when a neighbour's centre enters the disk. Its
+ * gradient is taken by central differences: such corners are few. (The
+ * half-lens correction of the overlaps still adds back the part of a lens
+ * past the edge: a sliver's capacity is too large by it.) */
 static void corner_leaks(PnNetwork net)
 {
   PetscArrayzero(net->corner_leak, net->ncorner);
-  PetscArrayzero(net->corner_dleak, 6 * net->ncorner);
+  PetscArrayzero(net->corner_dleak, PN_LEAK_STRIDE * net->ncorner);
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p];
     if (net->cell_ptr[p + 1] - s != 3) continue;
     for (PetscInt k = 0; k < 3; k++) {
-      const PnDisk  *b = &net->grain[net->cell_grain[s + k]], *n1 = &net->grain[net->cell_grain[s + (k + 1) % 3]], *n2 = &net->grain[net->cell_grain[s + (k + 2) % 3]];
+      PnDisk         c[3];
+      double        *g = &net->corner_dleak[PN_LEAK_STRIDE * (s + k)], S, eps;
       const PetscInt to = PnLeakRecipient(net, p, s + k);
-      const double   ex = n2->x - n1->x, ey = n2->y - n1->y, L = PetscSqrtReal(ex * ex + ey * ey);
-      const double   nu[2] = {-ey / L, ex / L}; /* toward b: the cell is counter-clockwise */
-      const double   bx = b->x - n1->x, by = b->y - n1->y, d = bx * nu[0] + by * nu[1], t = (bx * ex + by * ey) / (L * L), r = b->r;
-      double         chord, *g = &net->corner_dleak[6 * (s + k)];
-      if (to < 0 && net->outer_regions) continue;
-      if (PetscAbsReal(d) >= r || t <= 0 || t >= 1 || bx * bx + by * by < r * r || PetscSqr(b->x - n2->x) + PetscSqr(b->y - n2->y) < r * r) continue;
-      chord                  = 2 * PetscSqrtReal(r * r - d * d);
-      net->corner_leak[s + k] = r * r * PetscAcosReal(d / r) - 0.5 * d * chord;
-      /* dS/dd = -chord; d moves with b along nu, with the edge by the lever rule */
-      for (int i = 0; i < 2; i++) {
-        g[i]     = -chord * nu[i];
-        g[2 + i] = chord * (1 - t) * nu[i];
-        g[4 + i] = chord * t * nu[i];
+      for (int j = 0; j < 3; j++) c[j] = net->grain[net->cell_grain[s + (k + j) % 3]];
+      S = segment_past(&c[0], (double[2]){c[1].x, c[1].y}, (double[2]){c[2].x, c[2].y}, &g[6]);
+      if (S == 0) continue;
+      eps = 1e-7 * c[0].r;
+      for (int j = 0; j < 6; j++) {
+        double *x = j % 2 ? &c[j / 2].y : &c[j / 2].x, x0 = *x, up, down;
+        *x   = x0 + eps;
+        up   = segment_past(&c[0], (double[2]){c[1].x, c[1].y}, (double[2]){c[2].x, c[2].y}, NULL);
+        *x   = x0 - eps;
+        down = segment_past(&c[0], (double[2]){c[1].x, c[1].y}, (double[2]){c[2].x, c[2].y}, NULL);
+        *x   = x0;
+        g[j] = (up - down) / (2 * eps);
       }
-      net->pore_area[p] += net->corner_leak[s + k];
-      net->pore_swept[p] += net->corner_leak[s + k] * net->h;
+      net->corner_leak[s + k] = S;
+      net->pore_area[p] += S;
+      net->pore_swept[p] += S * net->h;
       if (to >= 0) {
-        net->pore_area[to] -= net->corner_leak[s + k];
-        net->pore_swept[to] -= net->corner_leak[s + k] * net->h;
+        net->pore_area[to] -= S;
+        net->pore_swept[to] -= S * net->h;
       }
     }
   }

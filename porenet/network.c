@@ -85,7 +85,7 @@ static PetscErrorCode alloc_geometry(PnNetwork net)
   PetscCall(PetscMalloc4(net->nthroat + 1, &net->throat_gap, net->nthroat + 1, &net->throat_length, net->nthroat + 1, &net->throat_cond,
                          2 * net->nthroat + 1, &net->throat_dir));
   PetscCall(PetscMalloc1(2 * net->ncorner + 1, &net->corner_force));
-  PetscCall(PetscMalloc2(net->ncorner + 1, &net->corner_leak, 6 * net->ncorner + 1, &net->corner_dleak));
+  PetscCall(PetscMalloc2(net->ncorner + 1, &net->corner_leak, PN_LEAK_STRIDE * net->ncorner + 1, &net->corner_dleak));
   PetscCall(PetscMalloc3(4 * net->nthroat + 1, &net->exterior_force, net->ngrain + 1, &net->hull_in, 2 * net->nthroat + 1, &net->exterior_area));
   PetscFunctionReturn(0);
 }

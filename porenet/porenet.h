@@ -115,7 +115,9 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
  * there, the solve taking up what the first-order volumes missed. */
 PetscErrorCode PnNetworkCommitUndrained(PnNetwork net);
 /* d(swept area of each cell) / d(centre of each of its grains), 2 per
- * corner in the cells' corner order (m). */
+ * corner in the cells' corner order (m). A grain's part past a cell's edge
+ * also changes the cell across, whose corner it is not: that part is only
+ * in PnNetworkGetLinearSweptChange(). */
 PetscErrorCode PnNetworkGetSweptGradient(PnNetwork net, const double **dswept);
 /* Each pore's swept-volume change (m^3, caller's array of npores) for the
  * disks moved to `disks` from where the last update put them, to first

@@ -7,6 +7,9 @@
 #include "entry.h"
 #include "factor.h"
 
+#define PN_LEAK_STRIDE 8 /* numbers per corner in corner_dleak */
+#define PN_SWEPT_MEASURE 2 /* how swept volumes are measured, in checkpoints: 2 since the grains' parts past an edge (geometry.c) */
+
 /* A throat between pores p and q, across the edge of grains a and b
  * (a -> b runs counter-clockwise around p). A hull throat has q < 0 and
  * leads to box side -1 - q. */
@@ -54,10 +57,11 @@ struct _p_PnNetwork {
   double *throat_dir;    /* unit vector a -> b, 2 per throat */
   double *corner_force;  /* force per unit p h on the corner's grain, 2 per corner */
   double *corner_dswept; /* d(swept area of the cell) / d(the corner grain's centre), 2 per corner (undrained.c) */
-  /* The corner grain's circular segment beyond the opposite edge of a
-   * triangular cell (geometry.c, corner_leaks): its area, and its gradient
-   * with respect to the centres of the corner's grain, the next and the
-   * previous corner's (6 per corner) */
+  /* The part of the corner grain past the opposite edge of a triangular
+   * cell (geometry.c, corner_leaks): its area; per corner PN_LEAK_STRIDE
+   * numbers: its gradient with respect to the centres of the corner's
+   * grain, the next and the previous corner's (6), then the integral of
+   * the grain's outward normal over its arc (2) */
   double *corner_leak, *corner_dleak;
   PetscBool dswept_valid; /* corner_dswept is of the present geometry */
   /* undrained split between solves (undrained.c): pressures, each pore's
@@ -172,10 +176,8 @@ void           PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeomet
 /* solve.c */
 PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc);
 PetscErrorCode PnNetworkFreeSolver(PnNetwork net);
-/* What compression puts into brine pore i at its present pressure and
- * volume beyond its swept volume. */
-/* Where the segment of corner c (of pore p, a triangle) lies: the pore
- * across the corner's opposite edge, or -1 - side beyond a hull edge. */
+/* Where the part of corner c's grain past its opposite edge lies (pore p,
+ * a triangle): the pore across that edge, or -1 - side beyond a hull edge. */
 static inline PetscInt PnLeakRecipient(const PnNetwork net, PetscInt p, PetscInt c)
 {
   const PetscInt  s = net->cell_ptr[p];
@@ -183,6 +185,8 @@ static inline PetscInt PnLeakRecipient(const PnNetwork net, PetscInt p, PetscInt
   return th->p == p ? th->q : th->p;
 }
 
+/* What compression puts into brine pore i at its present pressure and
+ * volume beyond its swept volume. */
 static inline double PnStoredByCompression(const PnNetwork net, PetscInt i)
 {
   return net->Kf < PETSC_INFINITY ? net->pore_volume[i] * net->pressure[i] / net->Kf : 0;

@@ -537,15 +537,14 @@ PetscErrorCode PnNetworkComputeForcesFrom(PnNetwork net, const double *pressure,
    * side's beyond the hull, not its own cell's. */
   for (PetscInt p = 0; p < net->npore; p++)
     for (PetscInt c = net->cell_ptr[p]; c < net->cell_ptr[p + 1]; c++) {
-      const double  *g = &net->corner_dleak[6 * c];
+      const double  *arc = &net->corner_dleak[PN_LEAK_STRIDE * c + 6];
       PetscInt       to;
       double         dph;
       if (net->corner_leak[c] == 0) continue;
       to  = PnLeakRecipient(net, p, c);
       dph = (pressure[p] - (to >= 0 ? pressure[to] : net->bc_type[-1 - to] == PN_BC_PRESSURE ? net->bc_pressure[-1 - to] : pressure[p])) * net->h;
-      /* the segment's arc integral of the outward normal is -chord nu */
-      f[2 * net->cell_grain[c]] += dph * g[0];
-      f[2 * net->cell_grain[c] + 1] += dph * g[1];
+      f[2 * net->cell_grain[c]] += dph * arc[0];
+      f[2 * net->cell_grain[c] + 1] += dph * arc[1];
     }
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];

@@ -42,8 +42,8 @@ static PetscErrorCode swept_gradient(PnNetwork net)
       G[2 * prev + 1] -= sector * dtp[1];
       /* plus the corner grain's segment past the opposite edge (triangles) */
       for (PetscInt j = 0; j < 3 && m == 3; j++) {
-        G[2 * ((k + j) % 3)] += net->corner_dleak[6 * (s + k) + 2 * j];
-        G[2 * ((k + j) % 3) + 1] += net->corner_dleak[6 * (s + k) + 2 * j + 1];
+        G[2 * ((k + j) % 3)] += net->corner_dleak[PN_LEAK_STRIDE * (s + k) + 2 * j];
+        G[2 * ((k + j) % 3) + 1] += net->corner_dleak[PN_LEAK_STRIDE * (s + k) + 2 * j + 1];
       }
     }
   }
@@ -83,7 +83,7 @@ PetscErrorCode PnNetworkGetLinearSweptChange(PnNetwork net, const PnDisk *disks,
       if (net->corner_leak[c] == 0 || (to = PnLeakRecipient(net, i, c)) < 0) continue;
       for (PetscInt j = 0; j < 3; j++) {
         const PetscInt g = net->cell_grain[s + (c - s + j) % 3];
-        d += net->corner_dleak[6 * c + 2 * j] * (disks[g].x - net->grain[g].x) + net->corner_dleak[6 * c + 2 * j + 1] * (disks[g].y - net->grain[g].y);
+        d += net->corner_dleak[PN_LEAK_STRIDE * c + 2 * j] * (disks[g].x - net->grain[g].x) + net->corner_dleak[PN_LEAK_STRIDE * c + 2 * j + 1] * (disks[g].y - net->grain[g].y);
       }
       dV[to] -= d * net->h;
     }

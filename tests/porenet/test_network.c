@@ -158,67 +158,120 @@ static void single_pore_force(void **state)
   OK(PnNetworkDestroy(&net));
 }
 
-/* A sliver on the hull: B just inside the hull edge A-C reaches past it.
- * Each pore's swept area is its cell less the grain area inside it, by
- * sampling (no overlaps here, so that is the exact pore space), where
- * whole sectors would give the sliver -pi r^2 / 2. The pressure on B's
- * arc inside the sliver, and the held side's 0 beyond the edge, give B's
- * force, also by sampling. */
-static void sliver_cell(void **state)
+/* A sliver A-B-C: B just inside the edge A-C reaches past it, beyond the
+ * hull (across = 0) or into the cell A-C-E (across = 1). Each pore's swept
+ * area is its cell less the grain area inside it, by sampling (no overlaps
+ * here, so that is the exact pore space), where whole sectors would give
+ * the sliver about -pi r^2 / 2. B's force is the pressure on its arc of
+ * the region each part lies in (the sliver at 2, the cell across at 0.5,
+ * the held sides and the other pores at 0), also by sampling; and the
+ * linear swept change of a small move of B is the exact one to second
+ * order, the cell across included. */
+static double sampled_pore_space(const PnDisk *disk, int n, const PnDisk *c[3], double eps)
 {
-  const double r = 1.0, P = 2.0, eps = 2e-3;
-  PnDisk       disk[4] = {{-2.2, 0, r}, {0, -0.3, r}, {2.2, 0, r}, {0, -2.8, r}};
+  double area = 0, xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+  for (int k = 0; k < 3; k++) xmin = PetscMin(xmin, c[k]->x), xmax = PetscMax(xmax, c[k]->x), ymin = PetscMin(ymin, c[k]->y), ymax = PetscMax(ymax, c[k]->y);
+  for (double x = xmin + eps / 2; x < xmax; x += eps)
+    for (double y = ymin + eps / 2; y < ymax; y += eps) {
+      PetscBool in = PETSC_TRUE;
+      for (int k = 0; k < 3 && in; k++) {
+        const PnDisk *a = c[k], *b = c[(k + 1) % 3];
+        if ((b->x - a->x) * (y - a->y) - (b->y - a->y) * (x - a->x) < 0) in = PETSC_FALSE;
+      }
+      for (int g = 0; g < n && in; g++)
+        if (PetscSqr(x - disk[g].x) + PetscSqr(y - disk[g].y) < disk[g].r * disk[g].r) in = PETSC_FALSE;
+      area += in ? eps * eps : 0;
+    }
+  return area;
+}
+
+static void sliver_case(int across)
+{
+  const double r = 1.0, P = 2.0, P_across = 0.5, eps = 2e-3, move = 1e-4;
+  PnDisk       disk[5] = {{-2.2, 0, r}, {0, -0.6, r}, {2.2, 0, r}, {0, -2.8, r}, {0, 8.6, r}}, moved[5];
+  const int    n = across ? 5 : 4;
   PnNetwork    net;
-  double       press[3], f[8], fb[2] = {0, 0};
-  PetscInt     sliver = -1;
-  (void)state;
+  double       press[4], f[10], fb[2] = {0, 0}, dV[4], V0[4];
+  PetscInt     sliver = -1, beyond = -1;
   OK(PnNetworkCreate(&net));
-  OK(PnNetworkSetDisks(net, 4, disk));
+  OK(PnNetworkSetDisks(net, n, disk));
   for (int s = 0; s < PN_NSIDES; s++) OK(PnNetworkSetBoundary(net, (PnSide)s, PN_BC_PRESSURE, 0));
-  net->hull_max_gap = 10; /* keep the sliver, whose hull throat is 1.2 diameters wide */
+  net->hull_max_gap = 10; /* keep the thin hull cells */
   OK(PnNetworkSetUp(net));
-  assert_int_equal(net->npore, 3);
+  assert_int_equal(net->npore, 3 + across);
   for (PetscInt p = 0; p < net->npore; p++) {
     const PnDisk *c[3];
-    double        sampled = 0, xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+    double        sampled;
+    int           on_line = 0;
     for (int k = 0; k < 3; k++) {
       c[k] = &disk[net->cell_grain[net->cell_ptr[p] + k]];
-      xmin = PetscMin(xmin, c[k]->x), xmax = PetscMax(xmax, c[k]->x), ymin = PetscMin(ymin, c[k]->y), ymax = PetscMax(ymax, c[k]->y);
+      on_line += c[k]->y == 0;
     }
-    for (double x = xmin + eps / 2; x < xmax; x += eps)
-      for (double y = ymin + eps / 2; y < ymax; y += eps) {
-        PetscBool in = PETSC_TRUE;
-        for (int k = 0; k < 3 && in; k++) {
-          const PnDisk *a = c[k], *b = c[(k + 1) % 3];
-          if ((b->x - a->x) * (y - a->y) - (b->y - a->y) * (x - a->x) < 0) in = PETSC_FALSE;
-        }
-        for (int g = 0; g < 4 && in; g++)
-          if (PetscSqr(x - disk[g].x) + PetscSqr(y - disk[g].y) < r * r) in = PETSC_FALSE;
-        sampled += in ? eps * eps : 0;
-      }
+    sampled = sampled_pore_space(disk, n, c, eps);
     print_message("pore %d: swept area %.5f, cell less grains by sampling %.5f\n", (int)p, net->pore_swept[p] / net->h, sampled);
     assert_true(fabs(net->pore_swept[p] / net->h - sampled) < 5 * eps);
     for (int k = 0; k < 3; k++)
-      if (c[k] == &disk[1] && fabs(c[(k + 1) % 3]->y) < 1e-12 && fabs(c[(k + 2) % 3]->y) < 1e-12) sliver = p;
+      if (on_line == 2 && c[k] == &disk[1]) sliver = p;
+      else if (on_line == 2 && c[k] == &disk[4]) beyond = p;
   }
-  assert_true(sliver >= 0);
-  for (PetscInt p = 0; p < 3; p++) press[p] = p == sliver ? P : 0;
+  assert_true(sliver >= 0 && (beyond >= 0) == across);
+  for (PetscInt p = 0; p < net->npore; p++) press[p] = p == sliver ? P : p == beyond ? P_across : 0;
   OK(PnNetworkSetPressures(net, press));
   OK(PnNetworkComputeForces(net, f));
-  /* B's arc: above y = 0 it faces the held side, below it the sliver
-   * between the rays to A and C, the other pores elsewhere */
   for (int k = 0; k < 200000; k++) {
     const double a = 2 * M_PI * (k + 0.5) / 200000, x = disk[1].x + r * cos(a), y = disk[1].y + r * sin(a), ds = 2 * M_PI * r / 200000;
     const double toA = (disk[0].x - disk[1].x) * (y - disk[1].y) - (disk[0].y - disk[1].y) * (x - disk[1].x);
     const double toC = (disk[2].x - disk[1].x) * (y - disk[1].y) - (disk[2].y - disk[1].y) * (x - disk[1].x);
-    if (y < 0 && toA <= 0 && toC >= 0) {
-      fb[0] -= P * net->h * cos(a) * ds;
-      fb[1] -= P * net->h * sin(a) * ds;
-    }
+    const double p   = y > 0 ? (across ? P_across : 0) : toA <= 0 && toC >= 0 ? P : 0;
+    fb[0] -= p * net->h * cos(a) * ds;
+    fb[1] -= p * net->h * sin(a) * ds;
   }
   print_message("force on the sliver's middle grain: (%.6f, %.6f), by sampling its arc (%.6f, %.6f)\n", f[2], f[3], fb[0], fb[1]);
   assert_true(fabs(f[2] - fb[0]) < 1e-4 && fabs(f[3] - fb[1]) < 1e-4);
+  for (int g = 0; g < n; g++) moved[g] = disk[g];
+  moved[1].x += 0.6 * move, moved[1].y += 0.8 * move;
+  OK(PnNetworkGetLinearSweptChange(net, moved, dV));
+  OK(PetscArraycpy(V0, net->pore_swept, net->npore));
+  OK(PnNetworkUpdate(net, moved, NULL));
+  for (PetscInt p = 0; p < net->npore; p++) {
+    print_message("pore %d: swept change %.6e, linear %.6e\n", (int)p, net->pore_swept[p] - V0[p], dV[p]);
+    assert_true(fabs(dV[p] - (net->pore_swept[p] - V0[p])) < 10 * move * move * net->h);
+  }
   OK(PnNetworkDestroy(&net));
+}
+
+/* C, small, moves along the line A-C into B's disk (|BC| from 1.0058 to
+ * 0.9962 r): the part of B past the edge is clipped at C, so the sliver's
+ * swept area changes by about the move (0.0125), where dropping the part
+ * once C is inside would jump by 0.16. */
+static void sliver_clipped(void)
+{
+  PnDisk       disk[4] = {{-2.2, 0, 1}, {0, -0.6, 1}, {0.8077, 0, 0.3}, {0, -2.8, 1}};
+  PnNetwork    net;
+  PnUpdateInfo info;
+  double       before[3];
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, 4, disk));
+  net->hull_max_gap = 10;
+  OK(PnNetworkSetUp(net));
+  assert_int_equal(net->npore, 3);
+  OK(PetscArraycpy(before, net->pore_swept, 3));
+  disk[2].x = 0.7952;
+  OK(PnNetworkUpdate(net, disk, &info));
+  assert_false(info.rebuilt);
+  for (PetscInt p = 0; p < 3; p++) {
+    print_message("C into B's disk: pore %d swept area %.5f -> %.5f\n", (int)p, before[p] / net->h, net->pore_swept[p] / net->h);
+    assert_true(fabs(net->pore_swept[p] - before[p]) < 0.03 * net->h);
+  }
+  OK(PnNetworkDestroy(&net));
+}
+
+static void sliver_cell(void **state)
+{
+  (void)state;
+  sliver_case(0);
+  sliver_case(1);
+  sliver_clipped();
 }
 
 static PetscErrorCode setup_disks(PetscInt n, const PnDisk *d)
