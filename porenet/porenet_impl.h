@@ -48,8 +48,9 @@ struct _p_PnNetwork {
 
   /* geometry, refreshed by every update */
   double *pore_area, *pore_volume, *pore_node; /* area: of the cell; volume: also the hull pores' outer regions; node: 2 per pore */
-  /* Swept volume: cell minus the full grain sectors, i.e. without the
-   * overlap correction. Grains keep their volume (an overlap stands for
+  /* Swept volume: cell minus the grain area inside it (the full sectors,
+   * a sector's part past the opposite edge moved to the cell across, see
+   * corner_leaks), i.e. without the overlap correction. Grains keep their volume (an overlap stands for
    * contact deformation), so this, not the exact pore volume, changes by
    * the fluid a pore takes in; the transient's volume history is of it. */
   double *pore_swept;
