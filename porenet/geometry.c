@@ -122,14 +122,14 @@ static void exterior_regions(PnNetwork net, double cells_area)
   /* Where hull cells were peeled the hull is not convex and the regions
    * overlap; scaled to the box area the cells leave, they tile it in total. */
   scale = sum > 0 ? ((net->box[1] - net->box[0]) * (net->box[3] - net->box[2]) - cells_area) / sum : 0;
+  /* a grain that reaches past a hull edge covers its region as the sectors do (corner_leaks) */
+  for (PetscInt k = 0; k < net->nleak; k++)
+    if (net->throat[net->leak[k].edge].q < 0) net->exterior_area[2 * net->leak[k].edge + 1] += net->leak[k].area;
   for (PetscInt t = 0; t < net->nthroat && net->outer_regions; t++) {
     const PnThroat *th = &net->throat[t];
     double          area;
     if (th->q >= 0) continue;
     area = scale * net->exterior_area[2 * t] - net->exterior_area[2 * t + 1];
-    /* less the part of the grain facing this edge that reaches past it (corner_leaks) */
-    for (PetscInt c = net->cell_ptr[th->p]; c < net->cell_ptr[th->p + 1]; c++)
-      if (net->corner_leak[c] > 0 && PnLeakRecipient(net, th->p, c) == th->q) area -= net->corner_leak[c];
     /* grains across the box side can cover more than the region: the
      * capacity stays positive, the swept volume keeps the true change */
     net->pore_volume[th->p] += PetscMax(area, 0) * net->h;
@@ -141,10 +141,10 @@ static void exterior_regions(PnNetwork net, double cells_area)
  * within b's corner, between the rays to n1 and n2: the disk's chord on
  * the line clipped to the edge, a sector less the triangle it spans.
  * Optionally the integral of b's outward normal over that arc. */
-static double segment_past(const PnDisk *b, const double n1[2], const double n2[2], double arc[2])
+static double segment_past(const PnDisk *b, const PnDisk *n1, const PnDisk *n2, double arc[2])
 {
-  const double ex = n2[0] - n1[0], ey = n2[1] - n1[1], L = PetscSqrtReal(ex * ex + ey * ey), u[2] = {ex / L, ey / L};
-  const double bx = b->x - n1[0], by = b->y - n1[1], d = u[0] * by - u[1] * bx, f = bx * u[0] + by * u[1], r = b->r;
+  const double ex = n2->x - n1->x, ey = n2->y - n1->y, L = PetscSqrtReal(ex * ex + ey * ey), u[2] = {ex / L, ey / L};
+  const double bx = b->x - n1->x, by = b->y - n1->y, d = u[0] * by - u[1] * bx, f = bx * u[0] + by * u[1], r = b->r;
   double       half, lo, hi, v1[2], v2[2], cross, l1, l2;
   if (arc) arc[0] = arc[1] = 0;
   if (d <= 0 || d >= r) return 0; /* d <= 0: an inverted cell, which the repair removes first */
@@ -177,39 +177,45 @@ static double segment_past(const PnDisk *b, const double n1[2], const double n2[
  * gradient is taken by central differences: such corners are few. (The
  * half-lens correction of the overlaps still adds back the part of a lens
  * past the edge: a sliver's capacity is too large by it.) */
-static void corner_leaks(PnNetwork net)
+static PetscErrorCode corner_leaks(PnNetwork net)
 {
-  PetscArrayzero(net->corner_leak, net->ncorner);
-  PetscArrayzero(net->corner_dleak, PN_LEAK_STRIDE * net->ncorner);
+  PetscFunctionBeginUser;
+  net->nleak = 0;
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p];
     if (net->cell_ptr[p + 1] - s != 3) continue;
     for (PetscInt k = 0; k < 3; k++) {
-      PnDisk         c[3];
-      double        *g = &net->corner_dleak[PN_LEAK_STRIDE * (s + k)], S, eps;
-      const PetscInt to = PnLeakRecipient(net, p, s + k);
+      PnDisk   c[3];
+      PnLeak   l = {s + k, p, net->corner_throat_next[s + (k + 1) % 3], 0, {0}, {0}};
+      PetscInt to;
+      double   eps;
       for (int j = 0; j < 3; j++) c[j] = net->grain[net->cell_grain[s + (k + j) % 3]];
-      S = segment_past(&c[0], (double[2]){c[1].x, c[1].y}, (double[2]){c[2].x, c[2].y}, &g[6]);
-      if (S == 0) continue;
+      l.area = segment_past(&c[0], &c[1], &c[2], l.arc);
+      if (l.area == 0) continue;
       eps = 1e-7 * c[0].r;
       for (int j = 0; j < 6; j++) {
         double *x = j % 2 ? &c[j / 2].y : &c[j / 2].x, x0 = *x, up, down;
-        *x   = x0 + eps;
-        up   = segment_past(&c[0], (double[2]){c[1].x, c[1].y}, (double[2]){c[2].x, c[2].y}, NULL);
-        *x   = x0 - eps;
-        down = segment_past(&c[0], (double[2]){c[1].x, c[1].y}, (double[2]){c[2].x, c[2].y}, NULL);
-        *x   = x0;
-        g[j] = (up - down) / (2 * eps);
+        *x        = x0 + eps;
+        up        = segment_past(&c[0], &c[1], &c[2], NULL);
+        *x        = x0 - eps;
+        down      = segment_past(&c[0], &c[1], &c[2], NULL);
+        *x        = x0;
+        l.grad[j] = (up - down) / (2 * eps);
       }
-      net->corner_leak[s + k] = S;
-      net->pore_area[p] += S;
-      net->pore_swept[p] += S * net->h;
-      if (to >= 0) {
-        net->pore_area[to] -= S;
-        net->pore_swept[to] -= S * net->h;
+      net->pore_area[p] += l.area;
+      net->pore_swept[p] += l.area * net->h;
+      if ((to = PnLeakRecipient(net, &l)) >= 0) {
+        net->pore_area[to] -= l.area;
+        net->pore_swept[to] -= l.area * net->h;
       }
+      if (net->nleak == net->nleak_max) {
+        net->nleak_max = 2 * net->nleak_max + 16;
+        PetscCall(PetscRealloc(sizeof(*net->leak) * net->nleak_max, &net->leak));
+      }
+      net->leak[net->nleak++] = l;
     }
   }
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
@@ -256,7 +262,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     net->pore_swept[p]        = net->pore_area[p] * net->h;
     cells_area += 0.5 * area2;
   }
-  corner_leaks(net);
+  PetscCall(corner_leaks(net));
   /* Overlapping neighbours: both sectors covered the half-lens inside the
    * cell, so it was subtracted twice. */
   for (PetscInt t = 0; t < net->nthroat; t++) {

@@ -70,7 +70,8 @@ static PetscErrorCode free_geometry(PnNetwork net)
   PetscCall(PetscFree4(net->pore_area, net->pore_volume, net->pore_node, net->pore_swept));
   PetscCall(PetscFree4(net->throat_gap, net->throat_length, net->throat_cond, net->throat_dir));
   PetscCall(PetscFree(net->corner_force));
-  PetscCall(PetscFree2(net->corner_leak, net->corner_dleak));
+  PetscCall(PetscFree(net->leak));
+  net->nleak = net->nleak_max = 0;
   PetscCall(PetscFree(net->corner_dswept));
   PetscCall(PetscFree3(net->split_p, net->split_dV, net->split_work));
   net->dswept_valid = net->split_valid = PETSC_FALSE;
@@ -85,7 +86,6 @@ static PetscErrorCode alloc_geometry(PnNetwork net)
   PetscCall(PetscMalloc4(net->nthroat + 1, &net->throat_gap, net->nthroat + 1, &net->throat_length, net->nthroat + 1, &net->throat_cond,
                          2 * net->nthroat + 1, &net->throat_dir));
   PetscCall(PetscMalloc1(2 * net->ncorner + 1, &net->corner_force));
-  PetscCall(PetscMalloc2(net->ncorner + 1, &net->corner_leak, PN_LEAK_STRIDE * net->ncorner + 1, &net->corner_dleak));
   PetscCall(PetscMalloc3(4 * net->nthroat + 1, &net->exterior_force, net->ngrain + 1, &net->hull_in, 2 * net->nthroat + 1, &net->exterior_area));
   PetscFunctionReturn(0);
 }

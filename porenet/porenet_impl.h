@@ -7,8 +7,17 @@
 #include "entry.h"
 #include "factor.h"
 
-#define PN_LEAK_STRIDE 8 /* numbers per corner in corner_dleak */
 #define PN_SWEPT_MEASURE 2 /* how swept volumes are measured, in checkpoints: 2 since the grains' parts past an edge (geometry.c) */
+
+/* A corner grain of a triangular cell that reaches past the opposite
+ * edge (geometry.c, corner_leaks): that part, of area `area`, lies in the
+ * pore across `edge` (the throat), not in `pore`. Its gradient with respect
+ * to the centres of the corner's grain, the next and the previous corner's
+ * (m), and the integral of the grain's outward normal over its arc (m). */
+typedef struct {
+  PetscInt corner, pore, edge;
+  double   area, grad[6], arc[2];
+} PnLeak;
 
 /* A throat between pores p and q, across the edge of grains a and b
  * (a -> b runs counter-clockwise around p). A hull throat has q < 0 and
@@ -58,12 +67,8 @@ struct _p_PnNetwork {
   double *throat_dir;    /* unit vector a -> b, 2 per throat */
   double *corner_force;  /* force per unit p h on the corner's grain, 2 per corner */
   double *corner_dswept; /* d(swept area of the cell) / d(the corner grain's centre), 2 per corner (undrained.c) */
-  /* The part of the corner grain past the opposite edge of a triangular
-   * cell (geometry.c, corner_leaks): its area; per corner PN_LEAK_STRIDE
-   * numbers: its gradient with respect to the centres of the corner's
-   * grain, the next and the previous corner's (6), then the integral of
-   * the grain's outward normal over its arc (2) */
-  double *corner_leak, *corner_dleak;
+  PnLeak  *leak; /* the few corners whose grain reaches past the opposite edge */
+  PetscInt nleak, nleak_max;
   PetscBool dswept_valid; /* corner_dswept is of the present geometry */
   /* undrained split between solves (undrained.c): pressures, each pore's
    * swept volume change at the last step, scratch; valid until a solve */
@@ -177,13 +182,12 @@ void           PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeomet
 /* solve.c */
 PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc);
 PetscErrorCode PnNetworkFreeSolver(PnNetwork net);
-/* Where the part of corner c's grain past its opposite edge lies (pore p,
- * a triangle): the pore across that edge, or -1 - side beyond a hull edge. */
-static inline PetscInt PnLeakRecipient(const PnNetwork net, PetscInt p, PetscInt c)
+/* Where a leak's part lies: the pore across its edge, or -1 - side beyond
+ * a hull edge. */
+static inline PetscInt PnLeakRecipient(const PnNetwork net, const PnLeak *l)
 {
-  const PetscInt  s = net->cell_ptr[p];
-  const PnThroat *th = &net->throat[net->corner_throat_next[s + (c - s + 1) % 3]];
-  return th->p == p ? th->q : th->p;
+  const PnThroat *th = &net->throat[l->edge];
+  return th->p == l->pore ? th->q : th->p;
 }
 
 /* What compression puts into brine pore i at its present pressure and

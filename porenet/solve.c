@@ -535,17 +535,13 @@ PetscErrorCode PnNetworkComputeForcesFrom(PnNetwork net, const double *pressure,
   /* A grain's segment past the opposite edge (corner_leaks) lies in the
    * pore across it: there its arc sees that pore's pressure, or the held
    * side's beyond the hull, not its own cell's. */
-  for (PetscInt p = 0; p < net->npore; p++)
-    for (PetscInt c = net->cell_ptr[p]; c < net->cell_ptr[p + 1]; c++) {
-      const double  *arc = &net->corner_dleak[PN_LEAK_STRIDE * c + 6];
-      PetscInt       to;
-      double         dph;
-      if (net->corner_leak[c] == 0) continue;
-      to  = PnLeakRecipient(net, p, c);
-      dph = (pressure[p] - (to >= 0 ? pressure[to] : net->bc_type[-1 - to] == PN_BC_PRESSURE ? net->bc_pressure[-1 - to] : pressure[p])) * net->h;
-      f[2 * net->cell_grain[c]] += dph * arc[0];
-      f[2 * net->cell_grain[c] + 1] += dph * arc[1];
-    }
+  for (PetscInt k = 0; k < net->nleak; k++) {
+    const PnLeak  *l  = &net->leak[k];
+    const PetscInt to = PnLeakRecipient(net, l), g = net->cell_grain[l->corner];
+    const double   p  = pressure[l->pore], dph = (p - (to >= 0 ? pressure[to] : net->bc_type[-1 - to] == PN_BC_PRESSURE ? net->bc_pressure[-1 - to] : p)) * net->h;
+    f[2 * g] += dph * l->arc[0];
+    f[2 * g + 1] += dph * l->arc[1];
+  }
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
     const PnSide    side = (PnSide)(-1 - th->q);

@@ -40,11 +40,16 @@ static PetscErrorCode swept_gradient(PnNetwork net)
       G[2 * next + 1] -= sector * dtn[1];
       G[2 * prev] -= sector * dtp[0];
       G[2 * prev + 1] -= sector * dtp[1];
-      /* plus the corner grain's segment past the opposite edge (triangles) */
-      for (PetscInt j = 0; j < 3 && m == 3; j++) {
-        G[2 * ((k + j) % 3)] += net->corner_dleak[PN_LEAK_STRIDE * (s + k) + 2 * j];
-        G[2 * ((k + j) % 3) + 1] += net->corner_dleak[PN_LEAK_STRIDE * (s + k) + 2 * j + 1];
-      }
+    }
+  }
+  /* plus the corner grains' parts past an opposite edge */
+  for (PetscInt i = 0; i < net->nleak; i++) {
+    const PnLeak  *l = &net->leak[i];
+    const PetscInt s = net->cell_ptr[l->pore];
+    for (PetscInt j = 0; j < 3; j++) {
+      double *G = &net->corner_dswept[2 * (s + (l->corner - s + j) % 3)];
+      G[0] += l->grad[2 * j];
+      G[1] += l->grad[2 * j + 1];
     }
   }
   net->dswept_valid = PETSC_TRUE;
@@ -74,19 +79,18 @@ PetscErrorCode PnNetworkGetLinearSweptChange(PnNetwork net, const PnDisk *disks,
     }
     dV[i] = d * net->h;
   }
-  /* the segments taken from the pores across (corner_leaks) */
-  for (PetscInt i = 0; i < net->npore; i++)
-    for (PetscInt c = net->cell_ptr[i]; c < net->cell_ptr[i + 1]; c++) {
-      const PetscInt s = net->cell_ptr[i];
-      PetscInt       to;
-      double         d = 0;
-      if (net->corner_leak[c] == 0 || (to = PnLeakRecipient(net, i, c)) < 0) continue;
-      for (PetscInt j = 0; j < 3; j++) {
-        const PetscInt g = net->cell_grain[s + (c - s + j) % 3];
-        d += net->corner_dleak[PN_LEAK_STRIDE * c + 2 * j] * (disks[g].x - net->grain[g].x) + net->corner_dleak[PN_LEAK_STRIDE * c + 2 * j + 1] * (disks[g].y - net->grain[g].y);
-      }
-      dV[to] -= d * net->h;
+  /* the parts past an edge, taken from the pores across (corner_leaks) */
+  for (PetscInt i = 0; i < net->nleak; i++) {
+    const PnLeak  *l = &net->leak[i];
+    const PetscInt s = net->cell_ptr[l->pore], to = PnLeakRecipient(net, l);
+    double         d = 0;
+    if (to < 0) continue;
+    for (PetscInt j = 0; j < 3; j++) {
+      const PetscInt g = net->cell_grain[s + (l->corner - s + j) % 3];
+      d += l->grad[2 * j] * (disks[g].x - net->grain[g].x) + l->grad[2 * j + 1] * (disks[g].y - net->grain[g].y);
     }
+    dV[to] -= d * net->h;
+  }
   PetscFunctionReturn(0);
 }
 

@@ -243,7 +243,8 @@ static void sliver_case(int across)
 /* C, small, moves along the line A-C into B's disk (|BC| from 1.0058 to
  * 0.9962 r): the part of B past the edge is clipped at C, so the sliver's
  * swept area changes by about the move (0.0125), where dropping the part
- * once C is inside would jump by 0.16. */
+ * once C is inside would jump by the whole segment, r^2 acos(0.6) - 0.48 =
+ * 0.45 r^2. */
 static void sliver_clipped(void)
 {
   PnDisk       disk[4] = {{-2.2, 0, 1}, {0, -0.6, 1}, {0.8077, 0, 0.3}, {0, -2.8, 1}};
