@@ -145,9 +145,9 @@ static double segment_past(const PnDisk *b, const PnDisk *n1, const PnDisk *n2, 
 {
   const double ex = n2->x - n1->x, ey = n2->y - n1->y, L = PetscSqrtReal(ex * ex + ey * ey), u[2] = {ex / L, ey / L};
   const double bx = b->x - n1->x, by = b->y - n1->y, d = u[0] * by - u[1] * bx, f = bx * u[0] + by * u[1], r = b->r;
-  double       half, lo, hi, v1[2], v2[2], cross, l1, l2;
+  double       half, lo, hi, v1[2], v2[2], cross, theta, l1, l2;
   if (arc) arc[0] = arc[1] = 0;
-  if (d <= 0 || d >= r) return 0; /* d <= 0: an inverted cell, which the repair removes first */
+  if (PetscAbsReal(d) >= r) return 0; /* d < 0: b just past the line, a cell inverted within the repair's tolerance */
   half = PetscSqrtReal(r * r - d * d);
   lo   = PetscMax(f - half, 0);
   hi   = PetscMin(f + half, L);
@@ -160,7 +160,10 @@ static double segment_past(const PnDisk *b, const PnDisk *n1, const PnDisk *n2, 
     arc[0] = r * (v2[1] / l2 - v1[1] / l1);
     arc[1] = r * (v1[0] / l1 - v2[0] / l2);
   }
-  return 0.5 * r * r * PetscAtan2Real(cross, v1[0] * v2[0] + v1[1] * v2[1]) - 0.5 * cross;
+  /* the angle from v1 to v2 counter-clockwise: past pi once b is past the line */
+  theta = PetscAtan2Real(cross, v1[0] * v2[0] + v1[1] * v2[1]);
+  if (theta < 0) theta += 2 * PETSC_PI;
+  return 0.5 * r * r * theta - 0.5 * cross;
 }
 
 /* A grain at an obtuse corner nearer to the opposite edge than its radius
