@@ -122,7 +122,7 @@ static void exterior_regions(PnNetwork net, double cells_area)
   /* Where hull cells were peeled the hull is not convex and the regions
    * overlap; scaled to the box area the cells leave, they tile it in total. */
   scale = sum > 0 ? ((net->box[1] - net->box[0]) * (net->box[3] - net->box[2]) - cells_area) / sum : 0;
-  /* a grain that reaches past a hull edge covers its region as the sectors do (corner_leaks) */
+  /* a grain that reaches past a hull edge covers its region as the sectors do (corner_leak) */
   for (PetscInt k = 0; k < net->nleak; k++)
     if (net->throat[net->leak[k].edge].q < 0) net->exterior_area[2 * net->leak[k].edge + 1] += net->leak[k].area;
   for (PetscInt t = 0; t < net->nthroat && net->outer_regions; t++) {
@@ -179,46 +179,50 @@ static double segment_past(const PnDisk *b, const PnDisk *n1, const PnDisk *n2, 
  * is continuous also when a neighbour's centre enters the disk. Its
  * gradient is taken by central differences: such corners are few. (The
  * half-lens correction of the overlaps still adds back the part of a lens
- * past the edge: a sliver's capacity is too large by it.) */
-static PetscErrorCode corner_leaks(PnNetwork net)
+ * past the edge: a sliver's capacity is too large by it.)
+ * This records the leak of corner k of triangular cell p; apply_leaks
+ * moves the areas once every cell has its own. */
+static PetscErrorCode corner_leak(PnNetwork net, PetscInt p, PetscInt k)
 {
+  const PetscInt s = net->cell_ptr[p];
+  PnDisk         c[3];
+  PnLeak         l = {s + k, p, net->corner_throat_next[s + (k + 1) % 3], 0, {0}, {0}};
+  double         eps;
+
   PetscFunctionBeginUser;
-  net->nleak = 0;
-  for (PetscInt p = 0; p < net->npore; p++) {
-    const PetscInt s = net->cell_ptr[p];
-    if (net->cell_ptr[p + 1] - s != 3) continue;
-    for (PetscInt k = 0; k < 3; k++) {
-      PnDisk   c[3];
-      PnLeak   l = {s + k, p, net->corner_throat_next[s + (k + 1) % 3], 0, {0}, {0}};
-      PetscInt to;
-      double   eps;
-      for (int j = 0; j < 3; j++) c[j] = net->grain[net->cell_grain[s + (k + j) % 3]];
-      l.area = segment_past(&c[0], &c[1], &c[2], l.arc);
-      if (l.area == 0) continue;
-      eps = 1e-7 * c[0].r;
-      for (int j = 0; j < 6; j++) {
-        double *x = j % 2 ? &c[j / 2].y : &c[j / 2].x, x0 = *x, up, down;
-        *x        = x0 + eps;
-        up        = segment_past(&c[0], &c[1], &c[2], NULL);
-        *x        = x0 - eps;
-        down      = segment_past(&c[0], &c[1], &c[2], NULL);
-        *x        = x0;
-        l.grad[j] = (up - down) / (2 * eps);
-      }
-      net->pore_area[p] += l.area;
-      net->pore_swept[p] += l.area * net->h;
-      if ((to = PnLeakRecipient(net, &l)) >= 0) {
-        net->pore_area[to] -= l.area;
-        net->pore_swept[to] -= l.area * net->h;
-      }
-      if (net->nleak == net->nleak_max) {
-        net->nleak_max = 2 * net->nleak_max + 16;
-        PetscCall(PetscRealloc(sizeof(*net->leak) * net->nleak_max, &net->leak));
-      }
-      net->leak[net->nleak++] = l;
+  for (int j = 0; j < 3; j++) c[j] = net->grain[net->cell_grain[s + (k + j) % 3]];
+  l.area = segment_past(&c[0], &c[1], &c[2], l.arc);
+  if (l.area == 0) PetscFunctionReturn(0);
+  eps = 1e-7 * c[0].r;
+  for (int j = 0; j < 6; j++) {
+    double *x = j % 2 ? &c[j / 2].y : &c[j / 2].x, x0 = *x, up, down;
+    *x        = x0 + eps;
+    up        = segment_past(&c[0], &c[1], &c[2], NULL);
+    *x        = x0 - eps;
+    down      = segment_past(&c[0], &c[1], &c[2], NULL);
+    *x        = x0;
+    l.grad[j] = (up - down) / (2 * eps);
+  }
+  if (net->nleak == net->nleak_max) {
+    net->nleak_max = 2 * net->nleak_max + 16;
+    PetscCall(PetscRealloc(sizeof(*net->leak) * net->nleak_max, &net->leak));
+  }
+  net->leak[net->nleak++] = l;
+  PetscFunctionReturn(0);
+}
+
+static void apply_leaks(PnNetwork net)
+{
+  for (PetscInt k = 0; k < net->nleak; k++) {
+    const PnLeak  *l  = &net->leak[k];
+    const PetscInt to = PnLeakRecipient(net, l);
+    net->pore_area[l->pore] += l->area;
+    net->pore_swept[l->pore] += l->area * net->h;
+    if (to >= 0) {
+      net->pore_area[to] -= l->area;
+      net->pore_swept[to] -= l->area * net->h;
     }
   }
-  PetscFunctionReturn(0);
 }
 
 PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
@@ -236,10 +240,11 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     net->throat_dir[2 * t + 1] = ey / d;
     net->throat_gap[t]         = d - a->r - b->r;
   }
+  net->nleak = 0;
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
     const PnDisk  *o = &net->grain[net->cell_grain[s]];
-    double         nx = 0, ny = 0, area2 = 0, sectors = 0;
+    double         nx = 0, ny = 0, area2 = 0, sectors = 0, edge2[3] = {0, 0, 0};
     for (PetscInt k = 0; k < m; k++) {
       const PetscInt g = net->cell_grain[s + k];
       const PnDisk  *c = &net->grain[g], *n = &net->grain[net->cell_grain[s + (k + 1) % m]];
@@ -247,6 +252,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
       nx += c->x;
       ny += c->y;
       area2 += (c->x - o->x) * (n->y - o->y) - (c->y - o->y) * (n->x - o->x);
+      if (m == 3) edge2[(k + 2) % 3] = PetscSqr(n->x - c->x) + PetscSqr(n->y - c->y); /* the edge opposite corner k + 2 */
       direction_from(net, net->corner_throat_next[s + k], g, &tnx, &tny);
       direction_from(net, net->corner_throat_next[s + (k + m - 1) % m], g, &tpx, &tpy);
       theta = PetscAtan2Real(tnx * tpy - tny * tpx, tnx * tpx + tny * tpy);
@@ -259,13 +265,20 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
       net->corner_force[2 * (s + k)]     = -c->r * (tpy - tny);
       net->corner_force[2 * (s + k) + 1] = -c->r * (tnx - tpx);
     }
+    /* a grain reaches past the opposite edge only if its distance to it,
+     * |area2| / edge, is below its radius: a test without a square root
+     * that spares corner_leak (which decides exactly) nearly every corner */
+    for (PetscInt k = 0; k < m && m == 3; k++) {
+      const double r = net->grain[net->cell_grain[s + k]].r;
+      if (area2 * area2 < (1 + 1e-6) * r * r * edge2[k]) PetscCall(corner_leak(net, p, k));
+    }
     net->pore_node[2 * p]     = nx / m;
     net->pore_node[2 * p + 1] = ny / m;
     net->pore_area[p]         = 0.5 * area2 - sectors;
     net->pore_swept[p]        = net->pore_area[p] * net->h;
     cells_area += 0.5 * area2;
   }
-  PetscCall(corner_leaks(net));
+  apply_leaks(net);
   /* Overlapping neighbours: both sectors covered the half-lens inside the
    * cell, so it was subtracted twice. */
   for (PetscInt t = 0; t < net->nthroat; t++) {

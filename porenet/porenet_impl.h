@@ -10,7 +10,7 @@
 #define PN_SWEPT_MEASURE 2 /* how swept volumes are measured, in checkpoints: 2 since the grains' parts past an edge (geometry.c) */
 
 /* A corner grain of a triangular cell that reaches past the opposite
- * edge (geometry.c, corner_leaks): that part, of area `area`, lies in the
+ * edge (geometry.c, corner_leak): that part, of area `area`, lies in the
  * pore across `edge` (the throat), not in `pore`. Its gradient with respect
  * to the centres of the corner's grain, the next and the previous corner's
  * (m), and the integral of the grain's outward normal over its arc (m). */
@@ -59,7 +59,7 @@ struct _p_PnNetwork {
   double *pore_area, *pore_volume, *pore_node; /* area: of the cell; volume: also the hull pores' outer regions; node: 2 per pore */
   /* Swept volume: cell minus the grain area inside it (the full sectors,
    * a sector's part past the opposite edge moved to the cell across, see
-   * corner_leaks), i.e. without the overlap correction. Grains keep their volume (an overlap stands for
+   * corner_leak), i.e. without the overlap correction. Grains keep their volume (an overlap stands for
    * contact deformation), so this, not the exact pore volume, changes by
    * the fluid a pore takes in; the transient's volume history is of it. */
   double *pore_swept;

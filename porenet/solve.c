@@ -532,7 +532,7 @@ PetscErrorCode PnNetworkComputeForcesFrom(PnNetwork net, const double *pressure,
       f[2 * g + 1] += ph * net->corner_force[2 * k + 1];
     }
   }
-  /* A grain's segment past the opposite edge (corner_leaks) lies in the
+  /* A grain's segment past the opposite edge (corner_leak) lies in the
    * pore across it: there its arc sees that pore's pressure, or the held
    * side's beyond the hull, not its own cell's. */
   for (PetscInt k = 0; k < net->nleak; k++) {

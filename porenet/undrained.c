@@ -79,7 +79,7 @@ PetscErrorCode PnNetworkGetLinearSweptChange(PnNetwork net, const PnDisk *disks,
     }
     dV[i] = d * net->h;
   }
-  /* the parts past an edge, taken from the pores across (corner_leaks) */
+  /* the parts past an edge, taken from the pores across (corner_leak) */
   for (PetscInt i = 0; i < net->nleak; i++) {
     const PnLeak  *l = &net->leak[i];
     const PetscInt s = net->cell_ptr[l->pore], to = PnLeakRecipient(net, l);
