@@ -180,11 +180,15 @@ static void preconditioner_reuse_within_tolerance(void **state)
  * extrapolated from the last step must save iterations against starting
  * from the last pressures (reset by setting them), and its answer meet the
  * same tolerance. Then a step in the drained side's pressure, which the
- * extrapolation knows nothing of, must still be solved to tolerance. */
+ * extrapolation knows nothing of, must still be solved to tolerance.
+ * Sixteen steps: over the first eight the saving was 2 iterations of 63,
+ * which a change of the pore areas in the last bit (an angle taken as pi
+ * less the other two) wiped out; from the ninth step on the extrapolated
+ * start needs 6 a step against 10 (109 against 143 over steps 3-16). */
 static void extrapolated_guess_saves_iterations(void **state)
 {
   const double   dt    = 1e-4;
-  const PetscInt steps = 8;
+  const PetscInt steps = 16;
   PnPack         pack;
   PnNetwork      net[2];
   PnDisk        *moved;
