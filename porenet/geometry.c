@@ -244,7 +244,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
     const PnDisk  *o = &net->grain[net->cell_grain[s]];
-    double         nx = 0, ny = 0, area2 = 0, sectors = 0, edge2[3] = {0, 0, 0};
+    double         nx = 0, ny = 0, area2 = 0, sectors = 0, edge2[3] = {0, 0, 0}, wrap_all = 0, wrap_straightest = 0, theta_min = PETSC_MAX_REAL;
     for (PetscInt k = 0; k < m; k++) {
       const PetscInt g = net->cell_grain[s + k];
       const PnDisk  *c = &net->grain[g], *n = &net->grain[net->cell_grain[s + (k + 1) % m]];
@@ -256,8 +256,9 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
       direction_from(net, net->corner_throat_next[s + k], g, &tnx, &tny);
       direction_from(net, net->corner_throat_next[s + (k + m - 1) % m], g, &tpx, &tpy);
       theta = PetscAtan2Real(tnx * tpy - tny * tpx, tnx * tpx + tny * tpy);
-      if (theta < 0) theta += 2 * PETSC_PI; /* a corner moved past straight stays continuous */
       sectors += 0.5 * c->r * c->r * theta;
+      if (theta < 0) wrap_all += PETSC_PI * c->r * c->r;
+      if (theta < theta_min) theta_min = theta, wrap_straightest = PETSC_PI * c->r * c->r;
       /* Pressure on the arc from direction t_next ccw to t_prev:
        * -p h r * integral of the outward normal = -p h r (tp_y - tn_y, tn_x - tp_x).
        * Neighbouring cells share the throat directions exactly, so around an
@@ -265,6 +266,12 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
       net->corner_force[2 * (s + k)]     = -c->r * (tpy - tny);
       net->corner_force[2 * (s + k) + 1] = -c->r * (tnx - tpx);
     }
+    /* A corner that turned past straight keeps its angle continuous, above
+     * pi. In a triangle inverted by its corner passing the opposite edge
+     * (a hull sliver, tolerated by the repair) that is the straightest
+     * corner only: the other two close to angles just below zero, so the
+     * angles still sum to pi and the area passes through zero smoothly. */
+    sectors += m == 3 && area2 < 0 ? wrap_straightest : wrap_all;
     /* a grain reaches past the opposite edge only if its distance to it,
      * |area2| / edge, is below its radius: a test without a square root
      * that spares corner_leak (which decides exactly) nearly every corner */

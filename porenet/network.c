@@ -332,7 +332,7 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
     PetscCall(PetscOptionsString(key, help, NULL, "noflow", bc, sizeof(bc), &set));
     if (set) PetscCall(parse_boundary(net, (PnSide)s, bc));
   }
-  PetscCall(PetscOptionsReal("-porenet_update_tol", "Tolerated violation of the local power test (/ r_mean^2) before a rebuild", NULL, net->update_tol,
+  PetscCall(PetscOptionsReal("-porenet_update_tol", "Tolerated violation of the local power test, and inversion (twice the area) of a hull cell of three grains, / r_mean^2, before a repair", NULL, net->update_tol,
                              &net->update_tol, NULL));
   {
     char      law[64] = "young-laplace";
@@ -396,6 +396,26 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
   PetscFunctionReturn(0);
 }
 
+/* Removes the cells marked in drop; the throats are left to rebuild
+ * (PnNetworkBuildThroats). */
+static PetscErrorCode remove_cells(PnNetwork net, const PetscBool *drop)
+{
+  PetscInt np = 0, nc = 0;
+
+  PetscFunctionBeginUser;
+  for (PetscInt p = 0; p < net->npore; p++) {
+    const PetscInt s = net->cell_ptr[p], e = net->cell_ptr[p + 1];
+    if (drop[p]) continue;
+    net->cell_ptr[np++] = nc;
+    for (PetscInt k = s; k < e; k++) net->cell_grain[nc++] = net->cell_grain[k];
+  }
+  net->cell_ptr[np] = nc;
+  net->npore        = np;
+  PetscCall(PetscFree(net->throat));
+  PetscCall(PetscFree(net->corner_throat_next));
+  PetscFunctionReturn(0);
+}
+
 /* The convex hull of a random pack bridges the dents of its boundary with
  * long, thin cells whose hull throats are wider than any throat inside a
  * pack; as slots they would carry more flow than the rest of the sample.
@@ -406,7 +426,7 @@ static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
 {
   double     max_gap = net->hull_max_gap * 2 * net->r_mean;
   PetscBool *drop, *queued;
-  PetscInt  *queue, nq = 0, np = 0, nc = 0;
+  PetscInt  *queue, nq = 0;
 
   PetscFunctionBeginUser;
   *removed = 0;
@@ -452,18 +472,7 @@ static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
       }
     }
   }
-  if (*removed) {
-    for (PetscInt p = 0; p < net->npore; p++) {
-      const PetscInt s = net->cell_ptr[p], e = net->cell_ptr[p + 1];
-      if (drop[p]) continue;
-      net->cell_ptr[np++] = nc;
-      for (PetscInt k = s; k < e; k++) net->cell_grain[nc++] = net->cell_grain[k];
-    }
-    net->cell_ptr[np] = nc;
-    net->npore        = np;
-    PetscCall(PetscFree(net->throat));
-    PetscCall(PetscFree(net->corner_throat_next));
-  }
+  if (*removed) PetscCall(remove_cells(net, drop));
   PetscCall(PetscFree(queue));
   PetscCall(PetscFree2(drop, queued));
   PetscFunctionReturn(0);
@@ -937,6 +946,7 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
   PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
   info->flips          = 0;
   info->retriangulated = PETSC_FALSE;
+  info->dropped        = 0;
   if (!info->rebuilt) {
     PetscCall(PetscFree(net->pore_origin)); /* identity */
     info->pores_kept = net->npore;
@@ -947,26 +957,35 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
   } else {
     /* Flips first (local, O(n)); retriangulate only if they cannot repair
      * the cells. The previous cells are kept to carry state across. */
-    PetscInt  old_npore = net->npore, *old_ptr, *old_grain, *pairs = NULL;
-    double   *old_p = net->pressure, *old_v = net->volume_prev;
-    PetscBool repaired;
-    PetscCall(PetscMalloc2(old_npore + 1, &old_ptr, net->ncorner + 1, &old_grain));
+    PetscInt   old_npore = net->npore, *old_ptr, *old_grain, *pairs = NULL, ndrop;
+    double    *old_p = net->pressure, *old_v = net->volume_prev;
+    PetscBool  repaired, *drop;
+    PetscCall(PetscMalloc3(old_npore + 1, &old_ptr, net->ncorner + 1, &old_grain, old_npore + 1, &drop));
     PetscCall(PetscArraycpy(old_ptr, net->cell_ptr, old_npore + 1));
     PetscCall(PetscArraycpy(old_grain, net->cell_grain, net->ncorner));
     PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
-    PetscCall(PnNetworkRepairByFlips(net, &repaired, &info->flips, &pairs));
+    PetscCall(PnNetworkRepairByFlips(net, &repaired, drop, &ndrop, &info->flips, &pairs));
     PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
-    info->retriangulated = repaired ? PETSC_FALSE : PETSC_TRUE;
-    PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " flips%s\n", info->flips, repaired ? "" : ", then retriangulated"));
+    info->retriangulated = repaired || ndrop ? PETSC_FALSE : PETSC_TRUE;
+    info->dropped        = ndrop;
+    PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " flips%s\n", info->flips, repaired ? "" : ndrop ? ", then inverted hull cells dropped" : ", then retriangulated"));
     if (repaired) {
       PetscCall(PnNetworkFinishTopology(net, PETSC_TRUE));
       PetscCall(carry_state_flips(net, info->flips, pairs, info));
     } else {
-      PetscCall(build_topology(net));
+      /* the new cells' state comes from the old cells by their grains, as
+       * after a fresh triangulation */
+      if (ndrop) {
+        PetscCall(remove_cells(net, drop));
+        PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
+        PetscCall(PnNetworkBuildThroats(net));
+        PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
+        PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE));
+      } else PetscCall(build_topology(net));
       PetscCall(carry_state(net, old_npore, old_ptr, old_grain, old_p, old_v, info));
     }
     PetscCall(PetscFree(pairs));
-    PetscCall(PetscFree2(old_ptr, old_grain));
+    PetscCall(PetscFree3(old_ptr, old_grain, drop));
   }
   PetscFunctionReturn(0);
 }

@@ -41,6 +41,7 @@ typedef struct {
   PetscBool rebuilt;        /* the previous cells failed the validity test */
   PetscInt  flips;          /* edge flips that repaired them */
   PetscBool retriangulated; /* flips could not: triangulated from scratch */
+  PetscInt  dropped;        /* or inverted hull cells dropped instead (no retriangulation) */
   PetscInt  pores_kept;  /* pores whose grains are unchanged (state kept) */
   PetscInt  pores_new;   /* pores created by the rebuild (state estimated) */
   PetscInt  pores_gone;  /* previous pores that no longer exist */

@@ -165,7 +165,7 @@ PetscErrorCode PnNetworkLinkThroats(PnNetwork net);
 PetscErrorCode PnNetworkFreeTopology(PnNetwork net);
 PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst);
 PetscErrorCode PnNetworkPowerTestThroat(PnNetwork net, PetscInt t, double *violation);
-PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscInt *nflips, PetscInt **flipped_pairs);
+PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscBool *drop, PetscInt *ndrop, PetscInt *nflips, PetscInt **flipped_pairs);
 /* network.c: the stages of PnNetworkSetUp, shared with the checkpoint's
  * set-up: inputs checked (box, mean radius, thickness); geometry arrays,
  * geometry and matrix pattern of the present cells; per-pore state of a

@@ -116,24 +116,51 @@ static double orientation(const PnDisk *a, const PnDisk *b, const PnDisk *c)
   return (b->x - a->x) * (c->y - a->y) - (b->y - a->y) * (c->x - a->x);
 }
 
-/* Largest turn against a cell's orientation (an inverted triangle, or a
- * concave corner of a merged polygon), / r_mean^2; 0 if every cell is
- * convex. */
-static double worst_turn(const PnNetwork net, PetscInt *cell)
+/* Largest turn against cell p's orientation (an inverted triangle, or a
+ * concave corner of a merged polygon), / r_mean^2; 0 if it is convex. */
+static double cell_turn(const PnNetwork net, PetscInt p)
+{
+  const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
+  double         w = 0;
+  for (PetscInt k = 0; k < m; k++)
+    w = PetscMax(w, -orientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + (k + 1) % m]], &net->grain[net->cell_grain[s + (k + 2) % m]]));
+  return w / (net->r_mean * net->r_mean);
+}
+
+static double worst_turn(const PnNetwork net)
 {
   double w = 0;
-  if (cell) *cell = -1;
-  for (PetscInt p = 0; p < net->npore; p++) {
-    const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
-    for (PetscInt k = 0; k < m; k++) {
-      const double turn = -orientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + (k + 1) % m]], &net->grain[net->cell_grain[s + (k + 2) % m]]);
-      if (turn > w) {
-        w = turn;
-        if (cell) *cell = p;
-      }
-    }
+  for (PetscInt p = 0; p < net->npore; p++) w = PetscMax(w, cell_turn(net, p));
+  return w;
+}
+
+/* Whether point g lies strictly inside (convex, ccw) cell p. */
+static PetscBool inside_cell(const PnNetwork net, PetscInt p, const PnDisk *g)
+{
+  const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
+  for (PetscInt k = 0; k < m; k++)
+    if (orientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + (k + 1) % m]], g) <= 0) return PETSC_FALSE;
+  return PETSC_TRUE;
+}
+
+/* An inverted triangle on the hull: three grains of a row along a flat
+ * wall, the middle one just past the hull edge of the other two (qhull
+ * makes such a cell of no area where they are collinear, and the
+ * slightest motion inverts it). A fresh triangulation would put that
+ * grain on the hull: the same as dropping the cell, which needs no qhull. */
+static PetscBool inverted_hull_triangle(const PnNetwork net, PetscInt p)
+{
+  const PetscInt s = net->cell_ptr[p];
+  PetscBool      hull = PETSC_FALSE;
+  if (net->cell_ptr[p + 1] - s != 3 || cell_turn(net, p) <= 0) return PETSC_FALSE;
+  for (PetscInt k = 0; k < 3; k++) {
+    const PnThroat *th = &net->throat[net->corner_throat_next[s + k]];
+    if (th->q < 0) hull = PETSC_TRUE;
+    /* a corner that moved into the cell across its opposite edge is no
+     * wobble along a wall: that needs the retriangulation */
+    else if (inside_cell(net, th->p == p ? th->q : th->p, &net->grain[net->cell_grain[s + (k + 2) % 3]])) return PETSC_FALSE;
   }
-  return w / (net->r_mean * net->r_mean);
+  return hull;
 }
 
 /* Violation (/ r_mean^2, 0 if none) of the power test across throat t: the
@@ -168,7 +195,7 @@ PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
 
   PetscFunctionBeginUser;
   /* an inverted or concave corner beyond round-off always needs a repair */
-  w = worst_turn(net, NULL) > 1e-12 ? PETSC_MAX_REAL : 0;
+  w = worst_turn(net) > 1e-12 ? PETSC_MAX_REAL : 0;
   for (PetscInt t = 0; t < net->nthroat; t++) {
     double wt;
     PetscCall(PnNetworkPowerTestThroat(net, t, &wt));
@@ -249,9 +276,11 @@ static void flip_throat(PnNetwork net, PetscInt t, PetscInt *touched_throats, Pe
  * cells no other flip of the pass touches. A violation on a polygon cell,
  * an unflippable (non-convex) pair, or a cell still inverted when no flip
  * is left ends the repair unfinished, and the caller retriangulates from
- * scratch. flipped_pairs (2 per flip, the caller frees it) names the two
- * pores of each flip. */
-PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscInt *nflips, PetscInt **flipped_pairs)
+ * scratch, unless the inverted cells are all hull triangles: then drop
+ * (npore entries) marks them and ndrop counts them, for the caller to
+ * remove (PnNetworkRemoveCells). flipped_pairs (2 per flip, the caller
+ * frees it) names the two pores of each flip. */
+PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscBool *drop, PetscInt *ndrop, PetscInt *nflips, PetscInt **flipped_pairs)
 {
   const double r2 = net->r_mean * net->r_mean, tol = net->update_tol * r2;
   PetscBool   *touched, *queued;
@@ -261,6 +290,8 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
   PetscFunctionBeginUser;
   *repaired = PETSC_FALSE;
   *nflips   = 0;
+  *ndrop    = 0;
+  PetscCall(PetscArrayzero(drop, net->npore));
   /* a pass touches at most every throat once; five per flip are queued,
    * deduplicated below */
   PetscCall(PetscMalloc2(net->npore + 1, &touched, net->nthroat + 1, &queued));
@@ -274,7 +305,8 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
       const PetscInt  t  = list[i];
       const PnThroat *th = &net->throat[t];
       PetscInt       *P, *Q, c = -1, d = -1;
-      if (th->q < 0 || touched[th->p] || touched[th->q]) continue; /* next pass */
+      if (th->q < 0 || drop[th->p] || drop[th->q]) continue;
+      if (touched[th->p] || touched[th->q]) continue; /* next pass */
       P = &net->cell_grain[net->cell_ptr[th->p]];
       Q = &net->cell_grain[net->cell_ptr[th->q]];
       /* P = (a, b, c) and Q = (b, a, d), both ccw */
@@ -297,6 +329,13 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
       }
       if (power_excess(&net->grain[th->a], &net->grain[th->b], &net->grain[c], &net->grain[d]) >= -tol) continue;
       if (orientation(&net->grain[th->a], &net->grain[d], &net->grain[c]) <= 0 || orientation(&net->grain[d], &net->grain[th->b], &net->grain[c]) <= 0) {
+        /* an inverted hull sliver fails the test against any neighbour
+         * (its orthogonal circle has passed through infinity): dropped,
+         * not flipped */
+        if (inverted_hull_triangle(net, th->p) || inverted_hull_triangle(net, th->q)) {
+          drop[inverted_hull_triangle(net, th->p) ? th->p : th->q] = PETSC_TRUE;
+          continue;
+        }
         PetscCall(PetscInfo(NULL, "throat %" PetscInt_FMT " violates the power test but its two cells are not convex together: retriangulate\n", t));
         blocked++;
         continue;
@@ -313,13 +352,20 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscI
     }
     if (blocked) break;
     if (!flips) {
-      /* flips also undo inversions; one left needs a retriangulation (on
-       * a lattice: three collinear grains along a flat wall make a hull
-       * cell of no area, which the slightest motion inverts) */
-      PetscInt     cell;
-      const double turn = worst_turn(net, &cell);
-      *repaired         = turn > 1e-12 ? PETSC_FALSE : PETSC_TRUE;
-      if (!*repaired) PetscCall(PetscInfo(NULL, "cell %" PetscInt_FMT " is inverted (by %g r^2 of twice its area): retriangulate\n", cell, turn));
+      /* flips also undo inversions; one left needs the cell dropped (a
+       * hull triangle) or a retriangulation */
+      PetscInt cell = -1;
+      double   turn = 0;
+      for (PetscInt p = 0; p < net->npore; p++) {
+        if (!drop[p] && inverted_hull_triangle(net, p)) drop[p] = PETSC_TRUE;
+        if (drop[p]) (*ndrop)++;
+        else if (cell_turn(net, p) > turn) turn = cell_turn(net, p), cell = p;
+      }
+      *repaired = turn > 1e-12 || *ndrop ? PETSC_FALSE : PETSC_TRUE;
+      if (turn > 1e-12) {
+        PetscCall(PetscInfo(NULL, "cell %" PetscInt_FMT " is inverted (by %g r^2 of twice its area): retriangulate\n", cell, turn));
+        *ndrop = 0;
+      } else if (*ndrop) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " inverted hull cells dropped\n", *ndrop));
       break;
     }
     *nflips += flips;

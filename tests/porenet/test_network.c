@@ -267,12 +267,51 @@ static void sliver_clipped(void)
   OK(PnNetworkDestroy(&net));
 }
 
+/* B of the hull sliver A-B-C crosses the hull edge A-C. The geometry of
+ * the cells as they are passes through the inversion continuously (the
+ * sliver's swept area 2e-4 -> 0 -> -2e-4 r^2 for B from 0.001 r inside to
+ * 0.001 r past): a wrapped angle of A or C would jump it by -2 pi r^2 in
+ * a cell inverted by round-off, which the repair accepts. An update with
+ * B 0.001 r past drops the cell, as a fresh triangulation would have it
+ * (B on the hull), without one; the other two pores keep their state. */
+static void sliver_inverted(void)
+{
+  PnDisk       disk[4] = {{-2.2, 0, 1}, {0, -0.001, 1}, {2.2, 0, 1}, {0, -2.8, 1}};
+  PnNetwork    net;
+  PnUpdateInfo info;
+  double       last = 0;
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, 4, disk));
+  net->hull_max_gap = 10;
+  OK(PnNetworkSetUp(net));
+  assert_int_equal(net->npore, 3);
+  for (int k = 0; k <= 10; k++) {
+    PetscInt sliver = -1;
+    net->grain[1].y = -0.001 + 2e-4 * k;
+    OK(PnNetworkComputeGeometry(net));
+    for (PetscInt p = 0; p < 3; p++)
+      if (fabs(net->pore_swept[p]) < 0.01 * net->h) sliver = p;
+    assert_true(sliver >= 0);
+    print_message("B at y = %+.4f r: sliver swept area %+.6f r^2\n", net->grain[1].y, net->pore_swept[sliver] / net->h);
+    if (k) assert_true(fabs(net->pore_swept[sliver] - last + 0.2 * 2e-4 * net->h) < 1e-6 * net->h); /* 0.2 r per r moved, by hand: the triangle, 4.4 r d / 2, less B's chord strip, 2 r d */
+    last = net->pore_swept[sliver];
+  }
+  disk[1].y = 0.001;
+  OK(PnNetworkUpdate(net, disk, &info));
+  assert_true(info.rebuilt && !info.retriangulated);
+  assert_int_equal(info.dropped, 1);
+  assert_int_equal(net->npore, 2);
+  assert_int_equal(info.pores_kept, 2);
+  OK(PnNetworkDestroy(&net));
+}
+
 static void sliver_cell(void **state)
 {
   (void)state;
   sliver_case(0);
   sliver_case(1);
   sliver_clipped();
+  sliver_inverted();
 }
 
 static PetscErrorCode setup_disks(PetscInt n, const PnDisk *d)

@@ -461,38 +461,42 @@ static void remeshing_conserves_brine(void **state)
   OK(PnNetworkDestroy(&net));
 }
 
-/* A retriangulation keeps the brine too: disks jumping by a fifth of a
- * radius (too far for flips) around gas and filling pores, five times;
- * the brine held plus what has left changes by round-off in each update. */
+/* A rebuild of the cells keeps the brine too: disks jumping around gas and
+ * filling pores, five times, by a fifth of a radius (too far for flips
+ * alone: inverted hull cells are dropped) and by a whole radius (the pack
+ * is triangulated again); the brine held plus what has left changes by
+ * round-off in each update. */
 static void retriangulation_conserves_brine(void **state)
 {
   PnDisk   *d0, *d;
   PnNetwork net     = gas_network(&d0, &d);
-  PetscInt  rebuilt = 0;
+  PetscInt  retriangulated = 0, dropped = 0;
   double    worst   = 0;
   (void)state;
   for (int k = 1; k <= 10; k++) invade_step(net, d0, k, d);
   for (int jump = 1; jump <= 5; jump++) {
+    const double size = jump % 2 ? 0.2 : 1.0;
     PnUpdateInfo info;
     PetscInt     n;
     double       W0, O0, W, O;
     for (PetscInt i = 0; i < net->ngrain; i++) {
       const double a = 2.4 * i + jump;
-      d[i]           = (PnDisk){d0[i].x + 0.2 * d0[i].r * cos(a), d0[i].y + 0.2 * d0[i].r * sin(a), d0[i].r};
+      d[i]           = (PnDisk){d0[i].x + size * d0[i].r * cos(a), d0[i].y + size * d0[i].r * sin(a), d0[i].r};
       d[i].x         = PetscMin(net->box[1], PetscMax(net->box[0], d[i].x));
       d[i].y         = PetscMin(net->box[3], PetscMax(net->box[2], d[i].y));
     }
     OK(PnNetworkGetBrineVolume(net, &W0, &O0));
     OK(PnNetworkUpdate(net, d, &info));
     OK(PnNetworkGetBrineVolume(net, &W, &O));
-    rebuilt += info.retriangulated;
+    retriangulated += info.retriangulated;
+    dropped += info.dropped;
     worst = PetscMax(worst, PetscAbsReal(W + O - W0 - O0) / (W0 + O0));
     OK(PnNetworkInvade(net, PETSC_MAX_INT, &n));
     OK(PnNetworkSolveTransient(net, 1e-4));
   }
-  print_message("5 jumps of r/5, %" PetscInt_FMT " retriangulated, %" PetscInt_FMT " pores gas or filling: brine held changed by at most %.2e of itself\n", rebuilt,
-                net->npore - count_phase(net, PN_BRINE), worst);
-  assert_true(rebuilt > 0);
+  print_message("5 jumps of r/5 and r: %" PetscInt_FMT " retriangulated, %" PetscInt_FMT " hull cells dropped, %" PetscInt_FMT " pores gas or filling: brine held changed by at most %.2e of itself\n",
+                retriangulated, dropped, net->npore - count_phase(net, PN_BRINE), worst);
+  assert_true(retriangulated > 0 && dropped > 0);
   assert_true(worst < 1e-12);
   OK(PetscFree2(d0, d));
   OK(PnNetworkDestroy(&net));

@@ -94,8 +94,8 @@ static void keeps_identities(void **state)
     moved[i].y = PetscMin(pack.box[3], PetscMax(pack.box[2], moved[i].y));
   }
   OK(PnNetworkUpdate(net, moved, &info));
-  print_message("update after 0.2 r jitter: rebuilt %d (%d flips, retriangulated %d), kept %d, new %d, gone %d (worst power test %.3g)\n",
-                (int)info.rebuilt, (int)info.flips, (int)info.retriangulated, (int)info.pores_kept, (int)info.pores_new, (int)info.pores_gone,
+  print_message("update after 0.2 r jitter: rebuilt %d (%d flips, %d hull cells dropped, retriangulated %d), kept %d, new %d, gone %d (worst power test %.3g)\n",
+                (int)info.rebuilt, (int)info.flips, (int)info.dropped, (int)info.retriangulated, (int)info.pores_kept, (int)info.pores_new, (int)info.pores_gone,
                 info.worst_power);
   assert_true(info.rebuilt);
   assert_int_equal(info.pores_kept + info.pores_new, net->npore);
