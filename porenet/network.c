@@ -422,6 +422,12 @@ static PetscErrorCode remove_cells(PnNetwork net, const PetscBool *drop)
  * Peel such cells, layer by layer (a cell's other throats become hull
  * throats when it goes), so the boundary of the network follows the grains.
  * Returns the number of cells removed; the throats are left to rebuild. */
+static int compare_reals(const void *a, const void *b)
+{
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
 static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
 {
   double     max_gap = net->hull_max_gap * 2 * net->r_mean;
@@ -443,7 +449,9 @@ static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
         gap[n++]        = PetscSqrtReal(PetscSqr(a->x - b->x) + PetscSqr(a->y - b->y)) - a->r - b->r;
       }
     if (n > 0) {
-      PetscCall(PetscSortReal(n, gap));
+      /* not PetscSortReal: its quicksort is quadratic on the many equal
+       * gaps of a lattice (6 s of a 1e5-grain lattice's first build) */
+      qsort(gap, (size_t)n, sizeof(*gap), compare_reals);
       max_gap = PetscMax(max_gap, 4 * gap[n / 2]);
     }
     PetscCall(PetscFree(gap));
