@@ -332,7 +332,7 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
     PetscCall(PetscOptionsString(key, help, NULL, "noflow", bc, sizeof(bc), &set));
     if (set) PetscCall(parse_boundary(net, (PnSide)s, bc));
   }
-  PetscCall(PetscOptionsReal("-porenet_update_tol", "Tolerated violation of the local power test, and inversion (twice the area) of a hull cell of three grains, / r_mean^2, before a repair", NULL, net->update_tol,
+  PetscCall(PetscOptionsReal("-porenet_update_tol", "Tolerated violation of the local power test, / r_mean^2, before a repair (an inverted cell always needs one)", NULL, net->update_tol,
                              &net->update_tol, NULL));
   {
     char      law[64] = "young-laplace";
@@ -416,18 +416,18 @@ static PetscErrorCode remove_cells(PnNetwork net, const PetscBool *drop)
   PetscFunctionReturn(0);
 }
 
-/* The convex hull of a random pack bridges the dents of its boundary with
- * long, thin cells whose hull throats are wider than any throat inside a
- * pack; as slots they would carry more flow than the rest of the sample.
- * Peel such cells, layer by layer (a cell's other throats become hull
- * throats when it goes), so the boundary of the network follows the grains.
- * Returns the number of cells removed; the throats are left to rebuild. */
 static int compare_reals(const void *a, const void *b)
 {
   const double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
 }
 
+/* The convex hull of a random pack bridges the dents of its boundary with
+ * long, thin cells whose hull throats are wider than any throat inside a
+ * pack; as slots they would carry more flow than the rest of the sample.
+ * Peel such cells, layer by layer (a cell's other throats become hull
+ * throats when it goes), so the boundary of the network follows the grains.
+ * Returns the number of cells removed; the throats are left to rebuild. */
 static PetscErrorCode peel_hull(PnNetwork net, PetscInt *removed)
 {
   double     max_gap = net->hull_max_gap * 2 * net->r_mean;
@@ -816,6 +816,9 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
       }
     for (PetscInt i = 0; i < net->npore; i++)
       if (net->pore_origin[i] < 0) pick[npick++] = (Pick){gas_share[i], i};
+    /* without new pores (cells dropped) their gas needs no place: the
+     * gas is one amount over all gas pores (PnNetworkSetGasAmount), so a
+     * dropped cell's volume leaves the gas's */
     if (npick == 0) PetscCall(brine_to_neighbours(net, old_npore, old_ptr, old_grain, used, gone_brine, phase, v));
     else if (gone_gas > 0) share_brine(net, pick, npick, gone_gas, gone_brine, NULL, phase, p, v, stored, fill_v, fill_e);
     else {
@@ -936,6 +939,45 @@ static PetscErrorCode carry_state_flips(PnNetwork net, PetscInt nflips, const Pe
   PetscFunctionReturn(0);
 }
 
+/* Inverted hull cells dropped after flips elsewhere: the flipped groups
+ * share their state first, as after flips alone, so that only the dropped
+ * cells' brine moves, to the pores around them (carry_state, where every
+ * other cell keeps its grains); carried in one pass with the flips, the
+ * flipped pores would count as new and pool their brine over the whole
+ * network. old_ptr and old_grain are scratch of the cells' size. */
+static PetscErrorCode drop_cells(PnNetwork net, PetscBool *drop, const PetscInt *pairs, PnUpdateInfo *info, PetscInt *old_ptr, PetscInt *old_grain)
+{
+  const PetscInt old_npore = net->npore;
+  PetscInt      *flip_origin = NULL;
+
+  PetscFunctionBeginUser;
+  if (info->flips) {
+    PetscCall(PnNetworkFinishTopology(net, PETSC_TRUE));
+    PetscCall(carry_state_flips(net, info->flips, pairs, info));
+    flip_origin      = net->pore_origin;
+    net->pore_origin = NULL;
+  }
+  PetscCall(PetscArraycpy(old_ptr, net->cell_ptr, old_npore + 1));
+  PetscCall(PetscArraycpy(old_grain, net->cell_grain, net->ncorner));
+  PetscCall(remove_cells(net, drop));
+  PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
+  PetscCall(PnNetworkBuildThroats(net));
+  PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
+  PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE));
+  PetscCall(carry_state(net, old_npore, old_ptr, old_grain, net->pressure, net->volume_prev, info));
+  if (flip_origin) {
+    info->pores_new = 0;
+    for (PetscInt i = 0; i < net->npore; i++) {
+      net->pore_origin[i] = net->pore_origin[i] < 0 ? -1 : flip_origin[net->pore_origin[i]];
+      info->pores_new += net->pore_origin[i] < 0;
+    }
+    info->pores_kept = net->npore - info->pores_new;
+    info->pores_gone = old_npore - info->pores_kept;
+    PetscCall(PetscFree(flip_origin));
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo *info)
 {
   PnUpdateInfo dummy;
@@ -980,16 +1022,11 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
     if (repaired) {
       PetscCall(PnNetworkFinishTopology(net, PETSC_TRUE));
       PetscCall(carry_state_flips(net, info->flips, pairs, info));
-    } else {
+    } else if (ndrop) PetscCall(drop_cells(net, drop, pairs, info, old_ptr, old_grain));
+    else {
       /* the new cells' state comes from the old cells by their grains, as
        * after a fresh triangulation */
-      if (ndrop) {
-        PetscCall(remove_cells(net, drop));
-        PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
-        PetscCall(PnNetworkBuildThroats(net));
-        PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
-        PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE));
-      } else PetscCall(build_topology(net));
+      PetscCall(build_topology(net));
       PetscCall(carry_state(net, old_npore, old_ptr, old_grain, old_p, old_v, info));
     }
     PetscCall(PetscFree(pairs));

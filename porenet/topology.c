@@ -117,7 +117,10 @@ static double orientation(const PnDisk *a, const PnDisk *b, const PnDisk *c)
 }
 
 /* Largest turn against cell p's orientation (an inverted triangle, or a
- * concave corner of a merged polygon), / r_mean^2; 0 if it is convex. */
+ * concave corner of a merged polygon), / r_mean^2; 0 if it is convex.
+ * Beyond TURN_ROUNDOFF a cell is inverted: below it, collinear grains'
+ * round-off, which the power test, the drops and the repair all accept. */
+#define TURN_ROUNDOFF 1e-12
 static double cell_turn(const PnNetwork net, PetscInt p)
 {
   const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
@@ -152,7 +155,7 @@ static PetscBool inverted_hull_triangle(const PnNetwork net, PetscInt p)
 {
   const PetscInt s = net->cell_ptr[p];
   PetscBool      hull = PETSC_FALSE;
-  if (net->cell_ptr[p + 1] - s != 3 || cell_turn(net, p) <= 0) return PETSC_FALSE;
+  if (net->cell_ptr[p + 1] - s != 3 || cell_turn(net, p) <= TURN_ROUNDOFF) return PETSC_FALSE;
   for (PetscInt k = 0; k < 3; k++) {
     const PnThroat *th = &net->throat[net->corner_throat_next[s + k]];
     if (th->q < 0) hull = PETSC_TRUE;
@@ -195,7 +198,7 @@ PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
 
   PetscFunctionBeginUser;
   /* an inverted or concave corner beyond round-off always needs a repair */
-  w = worst_turn(net) > 1e-12 ? PETSC_MAX_REAL : 0;
+  w = worst_turn(net) > TURN_ROUNDOFF ? PETSC_MAX_REAL : 0;
   for (PetscInt t = 0; t < net->nthroat; t++) {
     double wt;
     PetscCall(PnNetworkPowerTestThroat(net, t, &wt));
@@ -278,7 +281,7 @@ static void flip_throat(PnNetwork net, PetscInt t, PetscInt *touched_throats, Pe
  * is left ends the repair unfinished, and the caller retriangulates from
  * scratch, unless the inverted cells are all hull triangles: then drop
  * (npore entries) marks them and ndrop counts them, for the caller to
- * remove (PnNetworkRemoveCells). flipped_pairs (2 per flip, the caller
+ * remove. flipped_pairs (2 per flip, the caller
  * frees it) names the two pores of each flip. */
 PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscBool *drop, PetscInt *ndrop, PetscInt *nflips, PetscInt **flipped_pairs)
 {
@@ -332,10 +335,9 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscB
         /* an inverted hull sliver fails the test against any neighbour
          * (its orthogonal circle has passed through infinity): dropped,
          * not flipped */
-        if (inverted_hull_triangle(net, th->p) || inverted_hull_triangle(net, th->q)) {
-          drop[inverted_hull_triangle(net, th->p) ? th->p : th->q] = PETSC_TRUE;
-          continue;
-        }
+        if (inverted_hull_triangle(net, th->p)) drop[th->p] = PETSC_TRUE;
+        else if (inverted_hull_triangle(net, th->q)) drop[th->q] = PETSC_TRUE;
+        if (drop[th->p] || drop[th->q]) continue;
         PetscCall(PetscInfo(NULL, "throat %" PetscInt_FMT " violates the power test but its two cells are not convex together: retriangulate\n", t));
         blocked++;
         continue;
@@ -353,17 +355,24 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscB
     if (blocked) break;
     if (!flips) {
       /* flips also undo inversions; one left needs the cell dropped (a
-       * hull triangle) or a retriangulation */
+       * hull triangle) or a retriangulation. The marks made during the
+       * passes only kept those cells out of flips: the cells around them
+       * may have flipped since, so each is judged again on the final ones. */
       PetscInt cell = -1;
       double   turn = 0;
       for (PetscInt p = 0; p < net->npore; p++) {
-        if (!drop[p] && inverted_hull_triangle(net, p)) drop[p] = PETSC_TRUE;
+        double w;
+        drop[p] = inverted_hull_triangle(net, p);
         if (drop[p]) (*ndrop)++;
-        else if (cell_turn(net, p) > turn) turn = cell_turn(net, p), cell = p;
+        else if ((w = cell_turn(net, p)) > turn) turn = w, cell = p;
       }
-      *repaired = turn > 1e-12 || *ndrop ? PETSC_FALSE : PETSC_TRUE;
-      if (turn > 1e-12) {
+      *repaired = turn > TURN_ROUNDOFF || *ndrop ? PETSC_FALSE : PETSC_TRUE;
+      if (turn > TURN_ROUNDOFF) {
         PetscCall(PetscInfo(NULL, "cell %" PetscInt_FMT " is inverted (by %g r^2 of twice its area): retriangulate\n", cell, turn));
+        *ndrop = 0;
+      } else if (*ndrop == net->npore) {
+        /* a pack of wall slivers only is triangulated again, not emptied */
+        PetscCall(PetscInfo(NULL, "every cell is an inverted hull cell: retriangulate\n"));
         *ndrop = 0;
       } else if (*ndrop) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " inverted hull cells dropped\n", *ndrop));
       break;
