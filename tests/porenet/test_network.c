@@ -305,6 +305,65 @@ static void sliver_inverted(void)
   OK(PnNetworkDestroy(&net));
 }
 
+/* A drop and a flip in one update: the flipped pair shares what it held,
+ * and only the dropped sliver's brine moves, to the pores that share a
+ * grain with it. The sliver of sliver_inverted, and far from it a quad
+ * E F G H whose diagonal flips when F moves away from H. */
+static void sliver_dropped_with_flips(void)
+{
+  PnDisk       disk[8] = {{-2.2, 0, 1}, {0, -0.001, 1}, {2.2, 0, 1}, {0, -2.8, 1}, {8, -1.5, 1}, {10.5, -3.2, 1}, {13, -1.5, 1}, {10.5, 0, 1}};
+  const double box[4]  = {-4, 15, -8, 2};
+  PnNetwork    net;
+  PnUpdateInfo info;
+  double       held[8], flipped = 0, total = 0, sliver = 0, gained = 0;
+  PetscInt     n0, is_sliver[8];
+  PetscBool    kept_old[8] = {PETSC_FALSE};
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, 8, disk));
+  OK(PnNetworkSetBox(net, box));
+  net->hull_max_gap = 100;
+  OK(PnNetworkSetUp(net));
+  n0 = net->npore;
+  assert_int_equal(n0, 8);
+  for (PetscInt p = 0; p < n0; p++) {
+    net->volume_prev[p] = 1 + p; /* brine held, each pore its own */
+    held[p]             = PnBrineHeld(net, p);
+    is_sliver[p]        = fabs(net->pore_swept[p]) < 0.01 * net->h;
+    total += held[p];
+  }
+  disk[1].y = 0.001;
+  disk[5].y = -6;
+  OK(PnNetworkUpdate(net, disk, &info));
+  assert_true(info.rebuilt && !info.retriangulated);
+  assert_int_equal(info.flips, 1);
+  assert_int_equal(info.dropped, 1);
+  assert_int_equal(net->npore, n0 - 1);
+  assert_int_equal(info.pores_new, 2);
+  assert_int_equal(info.pores_kept, n0 - 3);
+  for (PetscInt i = 0; i < net->npore; i++) {
+    const PetscInt o = net->pore_origin[i];
+    if (o < 0) flipped += PnBrineHeld(net, i);
+    else {
+      PetscBool near = PETSC_FALSE;
+      kept_old[o] = PETSC_TRUE;
+      for (PetscInt k = net->cell_ptr[i]; k < net->cell_ptr[i + 1]; k++) near = near || net->cell_grain[k] <= 2;
+      /* only the pores around the sliver take its brine */
+      if (!near) assert_true(PnBrineHeld(net, i) == held[o]);
+      gained += PnBrineHeld(net, i) - held[o];
+    }
+    total -= PnBrineHeld(net, i);
+  }
+  for (PetscInt p = 0; p < n0; p++)
+    if (!kept_old[p]) {
+      if (is_sliver[p]) sliver += held[p];
+      else flipped -= held[p];
+    }
+  print_message("drop with a flip: the flipped pair holds %.3g more than before, the pores around the sliver gained %.6g of its %.6g, total changed by %.3g\n", flipped, gained,
+                sliver, total);
+  assert_true(fabs(flipped) < 1e-12 && fabs(gained - sliver) < 1e-12 && fabs(total) < 1e-12);
+  OK(PnNetworkDestroy(&net));
+}
+
 static void sliver_cell(void **state)
 {
   (void)state;
@@ -312,6 +371,7 @@ static void sliver_cell(void **state)
   sliver_case(1);
   sliver_clipped();
   sliver_inverted();
+  sliver_dropped_with_flips();
 }
 
 static PetscErrorCode setup_disks(PetscInt n, const PnDisk *d)
