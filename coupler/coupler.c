@@ -13,7 +13,7 @@
 #define DEMPORE_INPUTS_DIR "liggghts_inputs"
 #endif
 
-static PetscLogEvent DP_EVENT_DEM, DP_EVENT_BONDS, DP_EVENT_COUPLE, DP_EVENT_SPLIT;
+static PetscLogEvent DP_EVENT_DEM, DP_EVENT_BONDS, DP_EVENT_COUPLE, DP_EVENT_NETWORK_SETUP, DP_EVENT_SPLIT;
 
 /* LIGGGHTS writes its errors to its log (its screen output is off, the
  * progress lines are ours) and then exits the process; this makes its last
@@ -88,6 +88,7 @@ PetscErrorCode DpCouplerCreate(MPI_Comm comm, DpCoupler *out)
     PetscCall(PetscLogEventRegister("DpDEM", id, &DP_EVENT_DEM));
     PetscCall(PetscLogEventRegister("DpBondsWalls", id, &DP_EVENT_BONDS));
     PetscCall(PetscLogEventRegister("DpCouple", id, &DP_EVENT_COUPLE));
+    PetscCall(PetscLogEventRegister("DpNetworkSetUp", id, &DP_EVENT_NETWORK_SETUP));
     PetscCall(PetscLogEventRegister("DpUndrainedSplit", id, &DP_EVENT_SPLIT));
   }
   *out = dp;
@@ -467,7 +468,8 @@ static PetscErrorCode couple_rank0(DpCoupler dp, const void *arg)
 static PetscErrorCode couple(DpCoupler dp, PetscBool first)
 {
   PetscFunctionBeginUser;
-  PetscCall(network_stage(dp, DP_EVENT_COUPLE, couple_rank0, &first));
+  /* the network's first build apart, so that DpCouple is the per-step cost */
+  PetscCall(network_stage(dp, first ? DP_EVENT_NETWORK_SETUP : DP_EVENT_COUPLE, couple_rank0, &first));
   dp->timers.couplings++;
   PetscFunctionReturn(0);
 }

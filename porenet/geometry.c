@@ -268,7 +268,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     }
     /* A corner that turned past straight keeps its angle continuous, above
      * pi. In a triangle inverted by its corner passing the opposite edge
-     * (a hull sliver, tolerated by the repair) that is the straightest
+     * (a hull sliver, until the update drops it) that is the straightest
      * corner only: the other two close to angles just below zero, so the
      * angles still sum to pi and the area passes through zero smoothly. */
     sectors += m == 3 && area2 < 0 ? wrap_straightest : wrap_all;

@@ -146,11 +146,13 @@ static PetscBool inside_cell(const PnNetwork net, PetscInt p, const PnDisk *g)
   return PETSC_TRUE;
 }
 
-/* An inverted triangle on the hull: three grains of a row along a flat
- * wall, the middle one just past the hull edge of the other two (qhull
- * makes such a cell of no area where they are collinear, and the
- * slightest motion inverts it). A fresh triangulation would put that
- * grain on the hull: the same as dropping the cell, which needs no qhull. */
+/* An inverted triangle on the hull, such as three grains of a row along a
+ * flat wall, the middle one just past the hull edge of the other two
+ * (qhull makes such a cell of no area where they are collinear, and the
+ * slightest motion inverts it). Dropping it puts the middle grain on the
+ * network's boundary, which then has a dent of no area where a fresh
+ * triangulation would make new slivers of the neighbouring grains: the
+ * same pores less one of no volume, and no qhull. */
 static PetscBool inverted_hull_triangle(const PnNetwork net, PetscInt p)
 {
   const PetscInt s = net->cell_ptr[p];

@@ -4,9 +4,11 @@
 # split the time with the PETSc log events (DESIGN 8): DEM step (LIGGGHTS
 # plus the per-step callback), the per-step bonds and walls, and the
 # coupling step's stages (update, geometry, assembly, solve, forces). The
-# network's first build (at set-up; the mean PnTriangulate time when the
-# run triangulated again) is printed on its own in seconds and left out of
-# the coupling's mean; `retri` counts the triangulations after it.
+# network's first build (DpNetworkSetUp: triangulation, pattern, geometry
+# and forces, no solve) is printed on its own in seconds and is not in the
+# coupling's mean; the stage columns are the events' totals over the
+# coupling steps, so geometry and forces include the first build's one
+# call of 101; `retri` counts the triangulations after the first.
 #   SIZES="1000 10000" STEPS=2000 cases/dempore_bench/run.sh [dempore options]
 source "$(dirname "$0")/../dempore_case.sh"
 steps=${STEPS:-2000}
@@ -22,10 +24,9 @@ for n in ${SIZES:-1000 10000}; do
     $1 == "DpBondsWalls" { bw = $4; bwc = $2 }
     $1 == "DpCouple"     { cp = $4; cpc = $2 }
     $1 == "PnUpdate"     { up = $4 } $1 == "PnGeometry" { ge = $4 } $1 == "PnAssemble" { as = $4 }
-    $1 == "PnSolve"      { so = $4 } $1 == "PnForces" { fo = $4 } $1 == "PnTriangulate" { tr = $4 / $2; retri = $2 - 1 }
+    $1 == "PnSolve"      { so = $4 } $1 == "PnForces" { fo = $4 } $1 == "DpNetworkSetUp" { tr = $4 } $1 == "PnTriangulate" { retri = $2 - 1 }
     /Loop time of/       { loop = $4; lsteps = $9 }
     END {
-      cp -= tr
       printf "%8d %9.3f %5d %11.2f %11.2f %12.3f %11.3f %9.3f %9.3f %9.3f %9.3f %9.3f\n", n, tr, retri, 1e6 * loop / lsteps, 1e6 * bw / bwc, 1e3 * cp / cpc,
         1e6 * cp / cpc / n, 1e3 * up / cpc, 1e3 * ge / cpc, 1e3 * as / cpc, 1e3 * so / cpc, 1e3 * fo / cpc
     }' "$o/run.log" "$o/liggghts.log"

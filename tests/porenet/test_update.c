@@ -182,8 +182,8 @@ static void preconditioner_reuse_within_tolerance(void **state)
  * same tolerance. Then a step in the drained side's pressure, which the
  * extrapolation knows nothing of, must still be solved to tolerance.
  * Sixteen steps: over the first eight the saving was 2 iterations of 63,
- * which a change of the pore areas in the last bit (an angle taken as pi
- * less the other two) wiped out; from the ninth step on the extrapolated
+ * which a change of the pore areas in the last bit wiped out (a trial
+ * that took one angle of each triangle as pi less the other two); from the ninth step on the extrapolated
  * start needs 6 a step against 10 (109 against 143 over steps 3-16). */
 static void extrapolated_guess_saves_iterations(void **state)
 {
