@@ -13,7 +13,7 @@ for a in ${ANGLES:-0 15 30 45}; do
     print "box -1.8 1.8 -1.5 1.5";
     printf "%.17g %.17g 1\n%.17g %.17g 1\n", -h * sin(t), -h * cos(t), h * sin(t), h * cos(t) }' > rot$a.pack
   for n in ${GRIDS:-20 40}; do
-    c=$("$pqs" -pqs_pack rot$a.pack -pqs_cells_per_radius $n -pqs_c_start 6 -pqs_c_step 0.1 -pqs_c_max 6.8 -pqs_sw_jump 1 -pqs_c_tol 2e-3 -pqs_out out_rot | tail -1)
+    c=$("$pqs" -pqs_pack rot$a.pack -pqs_cells_per_radius $n -pqs_c_start 6 -pqs_c_step 0.1 -pqs_c_max 7.5 -pqs_sw_jump 1 -pqs_c_tol 2e-3 -pqs_out out_rot | tail -1)
     awk -v a=$a -v n=$n -v c="${c#percolation_curvature=}" 'BEGIN { printf "angle %2d R/%d C_crit %s error %+.2f%%\n", a, n, c, 100 * (c - 2 / 0.3) / (2 / 0.3) }'
   done
 done
