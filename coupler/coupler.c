@@ -158,7 +158,7 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
   PetscCall(PetscOptionsBool("-dem_lattice", "Grains of one radius (rmin = rmax) on a triangular lattice, rows x columns = -dem_grains nearest -dem_aspect: a homogeneous sample",
                              NULL, dp->lattice, &dp->lattice, NULL));
   PetscCall(PetscOptionsReal("-dem_density", "Grain density (kg/m^3)", NULL, dp->density, &dp->density, NULL));
-  PetscCall(PetscOptionsReal("-dem_mass_scaling", "Grains (and walls) are this many times heavier than cylinders of the thickness h: quasi-static mass scaling; 1 is the physical mass",
+  PetscCall(PetscOptionsReal("-dem_mass_scaling", "Grains (not the walls) are this many times heavier than cylinders of the thickness h: quasi-static mass scaling; 1 is the physical mass",
                              NULL, dp->mass_scaling, &dp->mass_scaling, NULL));
   PetscCall(PetscOptionsReal("-dem_youngs", "Hertz contact: grain Young's modulus (Pa)", NULL, dp->youngs, &dp->youngs, NULL));
   PetscCall(PetscOptionsReal("-dem_poisson", "Hertz contact: Poisson ratio", NULL, dp->poisson, &dp->poisson, NULL));

@@ -64,7 +64,7 @@ add_test(NAME dempore_gas_fracture COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scen
          "axis_angle_deg<20 aspect_ratio>2 invaded_pores>10 brine_balance<1e-3" -- -options_file ${CMAKE_SOURCE_DIR}/cases/gas_fracture/case.opts)
 set_tests_properties(dempore_gas_fracture PROPERTIES TIMEOUT 300)
 
-# The gas-invasion pattern against the coupling interval (5 and 20 steps).
+# The gas-invasion pattern against the coupling interval (2 and 5 steps).
 add_test(NAME dempore_gas_interval COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gas_interval.sh $<TARGET_FILE:dempore>)
 set_tests_properties(dempore_gas_interval PROPERTIES TIMEOUT 300)
 
