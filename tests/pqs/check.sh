@@ -124,7 +124,8 @@ unknown)
   ;;
 help)
   "$pqs" -help > out.txt 2>&1 || fail "-help failed"
-  for k in pqs_pack pqs_box pqs_dx pqs_cells_per_radius pqs_inlet pqs_outlet pqs_c_start pqs_c_step pqs_c_max pqs_ckin pqs_tol pqs_out pqs_hdf5; do
+  for k in pqs_pack pqs_box pqs_dx pqs_cells_per_radius pqs_inlet pqs_outlet pqs_c_start pqs_c_step pqs_c_max pqs_c_tol pqs_sw_jump pqs_sw_tol \
+    pqs_ckin pqs_tol pqs_max_it pqs_check_every pqs_reinit_shift pqs_cfl pqs_overlap pqs_guess pqs_snapshots pqs_out pqs_hdf5; do
     grep -q -- "-$k" out.txt || fail "-help does not list -$k"
   done
   echo "ok: -help lists every option"
@@ -132,7 +133,8 @@ help)
 convergence)
   # error of the critical curvature vs dx for gap 0.3 (2/g = 6.667)
   for cpr in 10 20 40 80; do
-    sh "$0" throat "$pqs" 0.3 1 1 $cpr | tail -1
+    sh "$0" throat "$pqs" 0.3 1 1 $cpr > conv.txt || { cat conv.txt; fail "R/$cpr"; }
+    tail -1 conv.txt
   done
   ;;
 *) fail "unknown case $what" ;;
