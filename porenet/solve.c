@@ -186,6 +186,29 @@ static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
 }
 
 /* dt <= 0: steady (or incompressible) system. */
+/* A brine pore that no open throat reaches and whose swept volume (its
+ * cell less the grain area in it) is not positive holds no brine in the
+ * measure the volume balance uses: overlapping grains cover its cell. Its
+ * swept volume still changes with the overlaps, and K_f dV / V of that over
+ * the capacity its lenses leave (1e-12 m^3 for 2e-15 a coupling in a
+ * weakly bonded sample) was a spring too stiff for the coupling: its
+ * pressure alternated between +-1e8 Pa and grew until a grain went through
+ * a wall. Such a dry pocket keeps its pressure and its brine (nothing can
+ * flow in or out) until a throat or its cell opens. Returns their number. */
+static PetscInt find_dry_pockets(PnNetwork net, PetscInt *pocket)
+{
+  PetscInt count = 0;
+  for (PetscInt i = 0; i < net->npore; i++) pocket[i] = net->phase[i] == PN_BRINE && (net->pore_swept[i] <= 0 || net->volume_prev[i] <= 0);
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    if (PnFlowConductance(net, t) <= 0) continue;
+    if (th->q >= 0) pocket[th->p] = pocket[th->q] = 0;
+    else if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) pocket[th->p] = 0;
+  }
+  for (PetscInt i = 0; i < net->npore; i++) count += pocket[i];
+  return count;
+}
+
 static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
 {
   PetscScalar    *a, *b;
@@ -227,13 +250,14 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
     for (PetscInt i = 0; i < net->npore; i++)
       if (net->phase[i] == PN_BRINE) b[i] -= (net->pore_swept[i] - net->volume_prev[i]) / dt;
   *nsealed = 0;
-  if (compressible)
+  if (compressible) {
+    if (net->have_volume_prev) *nsealed = find_dry_pockets(net, sealed);
     for (PetscInt i = 0; i < net->npore; i++) {
       const double c = net->phase[i] == PN_BRINE ? net->pore_volume[i] * (1 / net->Kf) / dt : 0;
       a[net->diag_pos[i]] += c;
       if (net->phase[i] == PN_BRINE) b[i] += net->stored_prev[i] / dt;
     }
-  else {
+  } else {
     *nsealed = find_sealed_pores(net, sealed);
     if (*nsealed && dt > 0 && net->have_volume_prev) {
       /* An incompressible sealed cluster whose volume changes has no
@@ -276,8 +300,9 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
     }
   }
   if (*nsealed) {
-    /* A sealed incompressible cluster has no equation for its level: hold
-     * it (identity rows). No other row couples to it, so symmetry is kept. */
+    /* A sealed incompressible cluster has no equation for its level, a dry
+     * pocket no brine to change: hold them (identity rows). No other row
+     * couples to them, so symmetry is kept. */
     for (PetscInt t = 0; t < net->nthroat; t++)
       if (net->throat[t].q >= 0 && sealed[net->throat[t].p]) a[net->throat_pos[2 * t]] = a[net->throat_pos[2 * t + 1]] = 0;
     for (PetscInt i = 0; i < net->npore; i++)
@@ -345,7 +370,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   PetscCall(PetscLogEventBegin(PN_EVENT_ASSEMBLE, 0, 0, 0, 0));
   PetscCall(assemble(net, dt, &nsealed));
   PetscCall(PetscLogEventEnd(PN_EVENT_ASSEMBLE, 0, 0, 0, 0));
-  if (nsealed) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " pores sealed from every fixed-pressure side keep their pressure\n", nsealed));
+  if (nsealed) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " pores %s keep their pressure\n", nsealed, dt > 0 && net->Kf < PETSC_INFINITY ? "sealed and dry" : "sealed from every fixed-pressure side"));
   PetscCall(PetscLogEventBegin(PN_EVENT_SOLVE, 0, 0, 0, 0));
   PetscCall(initial_guess(net, dt));
   fresh = net->pc_age >= PnPreconditionerReuseLimit(net) || !preconditioner_fits_dt(net, dt) ? PETSC_TRUE : PETSC_FALSE;
@@ -459,9 +484,15 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   }
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));
   PetscCall(VecRestoreArray(net->x, &x));
-  PetscCall(PetscArraycpy(net->volume_prev, net->pore_swept, net->npore));
-  for (PetscInt i = 0; i < net->npore; i++)
-    if (net->phase[i] != PN_FILLING) net->stored_prev[i] = net->phase[i] == PN_BRINE ? PnStoredByCompression(net, i) : 0; /* a filling pore keeps its share */
+  {
+    /* a dry pocket keeps its record of brine: none flowed in or out */
+    const PetscBool pockets = nsealed && dt > 0 && net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
+    for (PetscInt i = 0; i < net->npore; i++) {
+      if (pockets && net->sealed[i]) continue;
+      net->volume_prev[i] = net->pore_swept[i];
+      if (net->phase[i] != PN_FILLING) net->stored_prev[i] = net->phase[i] == PN_BRINE ? PnStoredByCompression(net, i) : 0; /* a filling pore keeps its share */
+    }
+  }
   net->have_volume_prev = PETSC_TRUE;
   net->split_valid      = PETSC_FALSE; /* the undrained split starts again from these */
   PetscFunctionReturn(0);

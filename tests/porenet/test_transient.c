@@ -182,10 +182,46 @@ static void undrained_steps_drain_monotonically(void **state)
   undrained_steps(4);
 }
 
+/* A dry pocket: three disks overlapping so far that their cell's swept
+ * volume (the triangle less the half disk of sectors in it) is negative,
+ * every throat closed (bond-gated flow, overlapping grains). Its swept
+ * volume changes as a grain moves; over the little capacity the lenses
+ * leave, K_f dV / V would be a pressure of tens of MPa per step. It holds
+ * no brine to pressurise: it keeps its pressure and its record of brine. */
+static void dry_pocket_keeps_its_pressure(void **state)
+{
+  const double s = 1.8; /* centre distance of unit disks: lenses 0.2 deep */
+  PnDisk       disk[3] = {{0, 0, 1}, {s, 0, 1}, {s / 2, s * sqrt(3.0) / 2, 1}};
+  PnNetwork    net;
+  double       held;
+  (void)state;
+  OK(PnNetworkCreate(&net));
+  OK(PnNetworkSetDisks(net, 3, disk));
+  OK(PnNetworkSetConductanceModel(net, "bond-gated"));
+  OK(PnNetworkSetFluid(net, 1e-3, 2.2e9));
+  OK(PnNetworkSetUp(net));
+  assert_int_equal(net->npore, 1);
+  assert_true(net->pore_swept[0] < 0 && net->pore_volume[0] > 0);
+  OK(PnNetworkSolveTransient(net, 1e-6));
+  held = PnBrineHeld(net, 0);
+  for (int k = 1; k <= 4; k++) {
+    const double p0 = net->pressure[0], v0 = net->pore_swept[0];
+    disk[2].y += (k % 2 ? 1 : -1) * 1e-3; /* back and forth */
+    OK(PnNetworkUpdate(net, disk, NULL));
+    OK(PnNetworkSolveTransient(net, 1e-6));
+    print_message("dry pocket, step %d: swept volume %.6g -> %.6g (capacity %.3g), K_f dV / V %.3g Pa; pressure %.3g -> %.3g Pa\n", k, v0, net->pore_swept[0],
+                  net->pore_volume[0], 2.2e9 * (net->pore_swept[0] - v0) / net->pore_volume[0], p0, net->pressure[0]);
+    assert_true(net->pore_swept[0] != v0);
+    assert_true(net->pressure[0] == p0);
+    assert_true(PnBrineHeld(net, 0) == held);
+  }
+  OK(PnNetworkDestroy(&net));
+}
+
 int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {cmocka_unit_test(converges_in_column_length), cmocka_unit_test(converges_in_dt),
                                      cmocka_unit_test(swept_gradient_is_exact_to_first_order),
-                                     cmocka_unit_test(undrained_steps_drain_monotonically)};
+                                     cmocka_unit_test(undrained_steps_drain_monotonically), cmocka_unit_test(dry_pocket_keeps_its_pressure)};
   return RUN(tests);
 }
