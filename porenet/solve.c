@@ -185,7 +185,6 @@ static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
   return count;
 }
 
-/* dt <= 0: steady (or incompressible) system. */
 /* A brine pore that no open throat reaches and whose swept volume (its
  * cell less the grain area in it) is not positive holds no brine in the
  * measure the volume balance uses: overlapping grains cover its cell. Its
@@ -194,7 +193,9 @@ static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
  * weakly bonded sample) was a spring too stiff for the coupling: its
  * pressure alternated between +-1e8 Pa and grew until a grain went through
  * a wall. Such a dry pocket keeps its pressure and its brine (nothing can
- * flow in or out) until a throat or its cell opens. Returns their number. */
+ * flow in or out) until a throat opens; while it stays sealed its record
+ * of brine stays what it was when it went dry, so a cell that opens again
+ * stays held too, as a void brine cannot reach. Returns their number. */
 static PetscInt find_dry_pockets(PnNetwork net, PetscInt *pocket)
 {
   PetscInt count = 0;
@@ -209,6 +210,7 @@ static PetscInt find_dry_pockets(PnNetwork net, PetscInt *pocket)
   return count;
 }
 
+/* dt <= 0: steady (or incompressible) system. */
 static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
 {
   PetscScalar    *a, *b;
@@ -362,7 +364,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   PetscInt           nsealed = 0, its;
   PetscLogDouble     flops_setup = 0, flops_solve = 0;
   KSPConvergedReason reason;
-  PetscBool          fresh;
+  PetscBool          fresh, pockets;
   PetscScalar       *x;
 
   PetscFunctionBeginUser;
@@ -470,6 +472,10 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   } else if (its > 2 * net->pc_iterations_ref + 4) net->pc_age = PN_PC_STALE;
   net->pc_age++;
   PetscCall(VecGetArray(net->x, &x));
+  /* a dry pocket keeps its pressure exactly, not to the solver's tolerance */
+  pockets = nsealed && dt > 0 && net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
+  for (PetscInt i = 0; pockets && i < net->npore; i++)
+    if (net->sealed[i]) x[i] = net->pressure[i];
   /* A filling pore's brine is held by its menisci: the change of its
    * volume is the gas's. */
   if (dt > 0 && net->have_volume_prev)
@@ -484,14 +490,11 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   }
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));
   PetscCall(VecRestoreArray(net->x, &x));
-  {
-    /* a dry pocket keeps its record of brine: none flowed in or out */
-    const PetscBool pockets = nsealed && dt > 0 && net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
-    for (PetscInt i = 0; i < net->npore; i++) {
-      if (pockets && net->sealed[i]) continue;
-      net->volume_prev[i] = net->pore_swept[i];
-      if (net->phase[i] != PN_FILLING) net->stored_prev[i] = net->phase[i] == PN_BRINE ? PnStoredByCompression(net, i) : 0; /* a filling pore keeps its share */
-    }
+  /* a dry pocket keeps its record of brine: none flowed in or out */
+  for (PetscInt i = 0; i < net->npore; i++) {
+    if (pockets && net->sealed[i]) continue;
+    net->volume_prev[i] = net->pore_swept[i];
+    if (net->phase[i] != PN_FILLING) net->stored_prev[i] = net->phase[i] == PN_BRINE ? PnStoredByCompression(net, i) : 0; /* a filling pore keeps its share */
   }
   net->have_volume_prev = PETSC_TRUE;
   net->split_valid      = PETSC_FALSE; /* the undrained split starts again from these */

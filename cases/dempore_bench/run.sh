@@ -7,8 +7,9 @@
 # network's first build (DpNetworkSetUp: triangulation, pattern, geometry
 # and forces, no solve) is printed on its own in seconds and is not in the
 # coupling's mean; the stage columns are the events' totals over the
-# coupling steps, so geometry and forces include the first build's one
-# call of 101; `retri` counts the triangulations after the first.
+# coupling steps, so geometry and forces include the first build's call
+# (and forces the flow start's), one more than the couplings; `retri`
+# counts the triangulations after the first.
 #   SIZES="1000 10000" STEPS=2000 cases/dempore_bench/run.sh [dempore options]
 source "$(dirname "$0")/../dempore_case.sh"
 steps=${STEPS:-2000}

@@ -203,6 +203,10 @@ static void dry_pocket_keeps_its_pressure(void **state)
   assert_int_equal(net->npore, 1);
   assert_true(net->pore_swept[0] < 0 && net->pore_volume[0] > 0);
   OK(PnNetworkSolveTransient(net, 1e-6));
+  {
+    const double p_trapped = 5e4; /* what it held when it went dry */
+    OK(PnNetworkSetPressures(net, &p_trapped));
+  }
   held = PnBrineHeld(net, 0);
   for (int k = 1; k <= 4; k++) {
     const double p0 = net->pressure[0], v0 = net->pore_swept[0];
@@ -212,7 +216,7 @@ static void dry_pocket_keeps_its_pressure(void **state)
     print_message("dry pocket, step %d: swept volume %.6g -> %.6g (capacity %.3g), K_f dV / V %.3g Pa; pressure %.3g -> %.3g Pa\n", k, v0, net->pore_swept[0],
                   net->pore_volume[0], 2.2e9 * (net->pore_swept[0] - v0) / net->pore_volume[0], p0, net->pressure[0]);
     assert_true(net->pore_swept[0] != v0);
-    assert_true(net->pressure[0] == p0);
+    assert_true(net->pressure[0] == p0 && p0 == 5e4);
     assert_true(PnBrineHeld(net, 0) == held);
   }
   OK(PnNetworkDestroy(&net));
