@@ -76,6 +76,7 @@ struct _p_PnNetwork {
   PetscInt  split_sweeps; /* Gauss-Seidel sweeps per step, alternating direction */
   double    split_outflow; /* brine out through the held sides over the split's steps (m^3) */
   PetscBool split_valid;
+  PetscInt  split_pockets; /* dry pockets marked in sealed[] for the split's steps */
   double *exterior_force; /* hull throat: force per unit p h on its grains' outer arcs, a then b, 4 per throat */
   PetscInt *hull_in; /* scratch, per grain: the hull throat ending there */
   double   *exterior_area; /* scratch, per throat: outer region polygon and sectors */
@@ -181,6 +182,10 @@ PetscErrorCode PnNetworkRefreshConductances(PnNetwork net);
 void           PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeometry *g);
 /* solve.c */
 PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc);
+/* Marks the brine pores no open throat reaches whose swept volume is not
+ * positive (pocket[i] = 1), which keep their pressure and brine; returns
+ * their number. */
+PetscInt PnNetworkFindDryPockets(PnNetwork net, PetscInt *pocket);
 PetscErrorCode PnNetworkFreeSolver(PnNetwork net);
 /* Where a leak's part lies: the pore across its edge, or -1 - side beyond
  * a hull edge. */

@@ -196,7 +196,7 @@ static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
  * flow in or out) until a throat opens; while it stays sealed its record
  * of brine stays what it was when it went dry, so a cell that opens again
  * stays held too, as a void brine cannot reach. Returns their number. */
-static PetscInt find_dry_pockets(PnNetwork net, PetscInt *pocket)
+PetscInt PnNetworkFindDryPockets(PnNetwork net, PetscInt *pocket)
 {
   PetscInt count = 0;
   for (PetscInt i = 0; i < net->npore; i++) pocket[i] = net->phase[i] == PN_BRINE && (net->pore_swept[i] <= 0 || net->volume_prev[i] <= 0);
@@ -253,7 +253,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
       if (net->phase[i] == PN_BRINE) b[i] -= (net->pore_swept[i] - net->volume_prev[i]) / dt;
   *nsealed = 0;
   if (compressible) {
-    if (net->have_volume_prev) *nsealed = find_dry_pockets(net, sealed);
+    if (net->have_volume_prev) *nsealed = PnNetworkFindDryPockets(net, sealed);
     for (PetscInt i = 0; i < net->npore; i++) {
       const double c = net->phase[i] == PN_BRINE ? net->pore_volume[i] * (1 / net->Kf) / dt : 0;
       a[net->diag_pos[i]] += c;

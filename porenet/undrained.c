@@ -125,6 +125,9 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
       PetscCheck(net->phase[i] != PN_FILLING, PETSC_COMM_SELF, PETSC_ERR_SUP, "the undrained split is for brine and gas pores; a filling pore's brine leaves through the transient solves");
     PetscCall(PetscArraycpy(net->split_p, net->pressure, net->npore));
     PetscCall(PetscArrayzero(net->split_dV, net->npore));
+    /* a dry pocket holds no brine to compress: it keeps its pressure, as in
+     * a transient solve (PnNetworkFindDryPockets) */
+    net->split_pockets = net->have_volume_prev ? PnNetworkFindDryPockets(net, net->sealed) : 0;
     net->split_outflow = 0;
     net->split_valid   = PETSC_TRUE;
   }
@@ -152,7 +155,7 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
     for (PetscInt k = 0; k < net->npore; k++) {
       const PetscInt i = sweep % 2 ? net->npore - 1 - k : k;
       double         n = self[i], d = self_den[i];
-      if (net->phase[i] != PN_BRINE) continue;
+      if (net->phase[i] != PN_BRINE || (net->split_pockets && net->sealed[i])) continue;
       for (PetscInt c = net->cell_ptr[i]; c < net->cell_ptr[i + 1]; c++) {
         const PetscInt  t  = net->corner_throat_next[c];
         const PnThroat *th = &net->throat[t];
@@ -178,6 +181,7 @@ PetscErrorCode PnNetworkCommitUndrained(PnNetwork net)
   PetscFunctionBeginUser;
   if (!net->split_valid) PetscFunctionReturn(0);
   for (PetscInt i = 0; i < net->npore; i++) {
+    if (net->split_pockets && net->sealed[i]) continue; /* kept as it was */
     /* the brine held as the split left it: moved by dV, compressed to its pressure */
     net->pressure[i] = net->split_p[i];
     net->volume_prev[i] += net->split_dV[i];

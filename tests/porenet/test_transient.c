@@ -219,6 +219,15 @@ static void dry_pocket_keeps_its_pressure(void **state)
     assert_true(net->pressure[0] == p0 && p0 == 5e4);
     assert_true(PnBrineHeld(net, 0) == held);
   }
+  /* and between solves, stepped by the undrained split */
+  for (int k = 1; k <= 4; k++) {
+    const double *p;
+    disk[2].y += (k % 2 ? 1 : -1) * 1e-3;
+    OK(PnNetworkStepUndrained(net, disk, 1e-7, &p));
+    assert_true(p[0] == 5e4);
+  }
+  OK(PnNetworkCommitUndrained(net));
+  assert_true(net->pressure[0] == 5e4 && PnBrineHeld(net, 0) == held);
   OK(PnNetworkDestroy(&net));
 }
 
