@@ -952,7 +952,11 @@ static PetscErrorCode drop_cells(PnNetwork net, PetscBool *drop, const PetscInt 
 
   PetscFunctionBeginUser;
   if (info->flips) {
-    PetscCall(PnNetworkFinishTopology(net, PETSC_TRUE));
+    /* the flipped cells' volumes, for their groups; the matrix pattern
+     * waits for the cells that stay */
+    PetscCall(PetscLogEventBegin(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
+    PetscCall(PnNetworkComputeGeometry(net));
+    PetscCall(PetscLogEventEnd(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
     PetscCall(carry_state_flips(net, info->flips, pairs, info));
     flip_origin      = net->pore_origin;
     net->pore_origin = NULL;

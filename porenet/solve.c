@@ -185,6 +185,13 @@ static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
   return count;
 }
 
+/* A transient step of compressible brine. PETSC_INFINITY is finite
+ * (PETSC_MAX_REAL / 4): test against it, not isinf. */
+static PetscBool compressible_step(const PnNetwork net, double dt)
+{
+  return dt > 0 && net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
+}
+
 /* A brine pore that no open throat reaches and whose swept volume (its
  * cell less the grain area in it) is not positive holds no brine in the
  * measure the volume balance uses: overlapping grains cover its cell. Its
@@ -215,8 +222,7 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
 {
   PetscScalar    *a, *b;
   PetscInt       *sealed       = net->sealed;
-  /* PETSC_INFINITY is finite (PETSC_MAX_REAL / 4): test against it, not isinf */
-  const PetscBool compressible = dt > 0 && net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
+  const PetscBool compressible = compressible_step(net, dt);
 
   PetscFunctionBeginUser;
   PetscCall(MatSeqAIJGetArray(net->A, &a));
@@ -372,7 +378,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   PetscCall(PetscLogEventBegin(PN_EVENT_ASSEMBLE, 0, 0, 0, 0));
   PetscCall(assemble(net, dt, &nsealed));
   PetscCall(PetscLogEventEnd(PN_EVENT_ASSEMBLE, 0, 0, 0, 0));
-  if (nsealed) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " pores %s keep their pressure\n", nsealed, dt > 0 && net->Kf < PETSC_INFINITY ? "sealed and dry" : "sealed from every fixed-pressure side"));
+  if (nsealed) PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " pores %s keep their pressure\n", nsealed, compressible_step(net, dt) ? "sealed and dry" : "sealed from every fixed-pressure side"));
   PetscCall(PetscLogEventBegin(PN_EVENT_SOLVE, 0, 0, 0, 0));
   PetscCall(initial_guess(net, dt));
   fresh = net->pc_age >= PnPreconditionerReuseLimit(net) || !preconditioner_fits_dt(net, dt) ? PETSC_TRUE : PETSC_FALSE;
@@ -473,7 +479,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   net->pc_age++;
   PetscCall(VecGetArray(net->x, &x));
   /* a dry pocket keeps its pressure exactly, not to the solver's tolerance */
-  pockets = nsealed && dt > 0 && net->Kf < PETSC_INFINITY ? PETSC_TRUE : PETSC_FALSE;
+  pockets = nsealed && compressible_step(net, dt) ? PETSC_TRUE : PETSC_FALSE;
   for (PetscInt i = 0; pockets && i < net->npore; i++)
     if (net->sealed[i]) x[i] = net->pressure[i];
   /* A filling pore's brine is held by its menisci: the change of its
