@@ -562,10 +562,15 @@ typedef struct {
 
 /* A throat of surface gap w with 2R <= w: the set of ball centres contains
  * the whole line through the throat's saddle point (x,y) along (tx,ty)
- * (clearance >= w/2 >= R along it), which joins the centre components on
- * its two sides even where the neck is thinner than a cell. Walk it both
- * ways to the first component cell, join the two, and keep the points so
- * that the neck itself is drained too. */
+ * (clearance >= w/2 >= R along it), and across the throat the centres
+ * form an interval around that line, so every component with a cell on
+ * the line is joined through it, even where the neck is thinner than a
+ * cell. Near the saddle the grid's centres there can be islands (a throat
+ * turned against the grid cuts the thin neck into cells that touch only
+ * diagonally), so the walk joins every component it meets and goes on
+ * until the line's clearance exceeds R by two cells, where the centres
+ * form a band wide enough to be joined cell to cell. The points whose
+ * cell holds no centre are kept, so that the neck itself is drained too. */
 static PetscErrorCode Bridge(PqsSolver s, double R, double x, double y, double tx, double ty, double reach, Bridges *br)
 {
   const PqsGrid *g = &s->g;
@@ -578,8 +583,17 @@ static PetscErrorCode Bridge(PqsSolver s, double R, double x, double y, double t
       const double   px = x + dir * q * tx, py = y + dir * q * ty;
       const PetscInt i = (PetscInt)floor((px - g->x0) / g->dx), j = (PetscInt)floor((py - g->y0) / g->dx);
       PetscInt       k;
-      if (i < 0 || j < 0 || i >= g->nx || j >= g->ny || SolidDistance(s, px, py) < R) break;
+      double         clear;
+      if (i < 0 || j < 0 || i >= g->nx || j >= g->ny) break;
+      clear = SolidDistance(s, px, py);
+      if (clear < R) break;
       k = PqsIdx(g, i, j);
+      if (s->comp[k] >= 0) {
+        if (hit >= 0) s->uf[Root(s->uf, s->comp[k])] = Root(s->uf, hit);
+        hit = s->comp[k];
+        if (clear > R + 2 * g->dx) break;
+        continue;
+      }
       if (br->n == br->cap) {
         br->cap = 2 * br->cap + 64;
         PetscCall(PetscRealloc(2 * br->cap * sizeof(double), &br->xy));
@@ -588,11 +602,6 @@ static PetscErrorCode Bridge(PqsSolver s, double R, double x, double y, double t
       br->xy[2 * br->n]     = px;
       br->xy[2 * br->n + 1] = py;
       br->own[br->n++]      = -1;
-      if (s->comp[k] >= 0) {
-        if (hit >= 0) s->uf[Root(s->uf, s->comp[k])] = Root(s->uf, hit);
-        hit = s->comp[k];
-        break;
-      }
     }
   for (PetscInt q = first; q < br->n; q++) br->own[q] = hit;
   PetscFunctionReturn(0);

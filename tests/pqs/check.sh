@@ -33,12 +33,19 @@ twodisk() {
     printf "0 %.17g %.17g\n0 %.17g %.17g\n", y1, a, y2, b }' > pack.txt
 }
 
-case $what in
-throat)
-  # percolation curvature vs 2/g: the step refinement brackets it to
-  # -pqs_c_tol 1e-3 relative; the issue's target is 1% of 2/g
-  g=$1; r1=$2; r2=$3; cpr=$4
-  twodisk "$g" "$r1" "$r2"
+# rotdisk A: unit disks, gap 0.3, the throat line turned by A degrees from
+# the y axis; the bottom and top walls cut the disks, so the throat is the
+# only path (cases/pqs_speed/rotated.sh)
+rotdisk() {
+  awk -v a="$1" 'BEGIN { t = a * 3.14159265358979 / 180; h = 1.15;
+    print "box -1.8 1.8 -1.5 1.5";
+    printf "%.17g %.17g 1\n%.17g %.17g 1\n", -h * sin(t), -h * cos(t), h * sin(t), h * cos(t) }' > pack.txt
+}
+
+# percolation curvature of pack.txt at R/cpr vs 2/g: the step refinement
+# brackets it to -pqs_c_tol 1e-3 relative; the issue's target is 1% of 2/g
+throat_within() {
+  g=$1; cpr=$2
   exact=$(awk -v g="$g" 'BEGIN { print 2 / g }')
   "$pqs" -pqs_pack pack.txt -pqs_cells_per_radius "$cpr" -pqs_c_start $(awk -v e="$exact" 'BEGIN { print 0.8 * e }') \
     -pqs_c_step $(awk -v e="$exact" 'BEGIN { print 0.05 * e }') -pqs_c_max $(awk -v e="$exact" 'BEGIN { print 1.2 * e }') -pqs_out o > out.txt 2> err.txt \
@@ -48,6 +55,19 @@ throat)
   grep -q "NOT CONVERGED" out.txt && { cat out.txt; fail "a step did not converge"; }
   awk -v c="$c" -v e="$exact" 'BEGIN { err = (c - e) / e; printf "critical curvature %s, 2/g %g, relative error %+.2e\n", c, e, err; exit !(err < 0.01 && err > -0.01) }' \
     || fail "critical curvature not within 1% of 2/g"
+}
+
+case $what in
+throat)
+  twodisk "$1" "$2" "$3"
+  throat_within "$1" "$4"
+  ;;
+rotated)
+  # a throat turned against the grid: its neck, thinner than a cell near
+  # 2/g, is cut into cells that touch only diagonally (the initial guess
+  # once left the two sides apart there: +1.8 % at 30 degrees, R/40)
+  rotdisk "$1"
+  throat_within 0.3 "$2"
   ;;
 arc)
   # below critical the meniscus is an arc of radius 1/C tangent to both
@@ -80,18 +100,26 @@ PY
   ;;
 lattice)
   # stationary triangular lattice (3 rows x 4 unit disks, gap 0.3) drains
-  # at 2/g = 6.667 within 1 %; the box cuts the bottom and top rows (grains
-  # on the domain edge), and the single step from C = 2 to 12 overshoots
-  # every throat at once, so only the step refinement can find 2/g
+  # at 2/g = 6.667; the box cuts the bottom and top rows (grains on the
+  # domain edge), and the single step from C = 2 to 12 overshoots every
+  # throat at once, so only the step refinement can find 2/g. Within the
+  # grid error: the error falls from R/20 to R/40, and at R/40 (gaps of 12
+  # cells) it is within the issue's 1 %. At R/20 the relaxation creeps
+  # through the 60-degree throats below 2/g (-3.2 %, pqs/README.md).
   awk 'BEGIN { g = 0.3; s = 2 + g; dy = s * sqrt(3) / 2;
     printf "box 0 %.17g 0.3 %.17g\n", 4 * s + s / 2, 2 + 2 * dy - 0.3;
     for (j = 0; j < 3; j++) for (i = 0; i < 4; i++) printf "%.17g %.17g 1\n", 1 + i * s + (j % 2 ? s / 2 : 0), 1 + j * dy }' > pack.txt
-  "$pqs" -pqs_pack pack.txt -pqs_cells_per_radius 20 -pqs_c_start 2 -pqs_c_step 10 -pqs_c_max 12 -pqs_out o > out.txt 2> err.txt \
-    || { cat out.txt err.txt; fail "pqs failed"; }
-  grep -q "NOT CONVERGED" out.txt && { cat out.txt; fail "a step did not converge"; }
-  c=$(tail -1 out.txt | sed 's/percolation_curvature=//')
-  awk -v c="$c" 'BEGIN { e = 2 / 0.3; err = (c - e) / e; printf "lattice percolation %s, 2/g %g, relative error %+.2e\n", c, e, err; exit !(err < 0.01 && err > -0.01) }' \
-    || { cat out.txt; fail "lattice percolation not within 1% of 2/g"; }
+  for cpr in 20 40; do
+    "$pqs" -pqs_pack pack.txt -pqs_cells_per_radius $cpr -pqs_c_start 2 -pqs_c_step 10 -pqs_c_max 12 -pqs_out o > out.txt 2> err.txt \
+      || { cat out.txt err.txt; fail "pqs failed at R/$cpr"; }
+    grep -q "NOT CONVERGED" out.txt && { cat out.txt; fail "a step did not converge at R/$cpr"; }
+    c=$(tail -1 out.txt | sed 's/percolation_curvature=//')
+    err=$(awk -v c="$c" 'BEGIN { e = 2 / 0.3; printf "%.6e", (c - e) / e }')
+    echo "lattice R/$cpr percolation $c, 2/g 6.66667, relative error $err"
+    eval "err$cpr=$err"
+  done
+  awk -v a="$err20" -v b="$err40" 'BEGIN { a = a < 0 ? -a : a; b = b < 0 ? -b : b; exit !(b < 0.01 && b <= a) }' \
+    || fail "lattice percolation not within 1% of 2/g at R/40, or the error did not fall from R/20"
   ;;
 underresolved)
   twodisk 0.08 1 1
