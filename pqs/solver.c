@@ -32,7 +32,14 @@ PetscErrorCode PqsParamsDefault(PqsParams *p)
   p->check_every  = 20;
   p->reinit_shift = 2;
   p->cfl          = 0.9;
-  p->band         = 6;
+  /* Between reinitialisations the level sets beside a steady meniscus
+   * drift apart (each moves by its own curvature, 1/(R +- d), not C) and
+   * phi flattens at the interface; cells past the band stay frozen and
+   * hold that drift. With 6 cells it let menisci of 3 cells' radius creep
+   * through throats below 2/g (-1.9 % on a throat turned 30 degrees at
+   * R/20, drainage of the Figure 8 pack from 0.955 x 2/g); 4 leaves the
+   * ENO stencil's 2 cells and the motion between two band rebuilds. */
+  p->band         = 4;
   p->overlap      = 0.8;
   PetscFunctionReturn(0);
 }

@@ -22,9 +22,11 @@ foreach(case "0.2;1;1;20" "0.3;1;1;20" "0.5;1;1;20" "0.1;1;1;40" "0.3;1;0.5;40")
   list(GET case 3 cpr)
   add_test(NAME pqs_throat_g${gap}_r${r1}_${r2} COMMAND sh ${CHECK} throat ${PQS_EXE} ${gap} ${r1} ${r2} ${cpr})
 endforeach()
-# The gap-0.3 throat turned 30 and 45 degrees against the grid (R/40).
-foreach(angle 30 45)
-  add_test(NAME pqs_throat_rotated${angle}_r40 COMMAND sh ${CHECK} rotated ${PQS_EXE} ${angle} 40)
+# The gap-0.3 throat turned against the grid.
+foreach(case "30;20" "30;40" "45;40")
+  list(GET case 0 angle)
+  list(GET case 1 cpr)
+  add_test(NAME pqs_throat_rotated${angle}_r${cpr} COMMAND sh ${CHECK} rotated ${PQS_EXE} ${angle} ${cpr})
 endforeach()
 add_test(NAME pqs_meniscus_arc COMMAND sh ${CHECK} arc ${PQS_EXE})
 add_test(NAME pqs_underresolved_warns COMMAND sh ${CHECK} underresolved ${PQS_EXE})
@@ -34,7 +36,7 @@ add_test(NAME pqs_disk_outside_box COMMAND sh ${CHECK} outside ${PQS_EXE})
 add_test(NAME pqs_grid_too_coarse COMMAND sh ${CHECK} coarse ${PQS_EXE})
 add_test(NAME pqs_unknown_option COMMAND sh ${CHECK} unknown ${PQS_EXE})
 add_test(NAME pqs_help COMMAND sh ${CHECK} help ${PQS_EXE})
-# the stationary triangular lattice at R/20 and R/40, about 18 s
+# the stationary triangular lattice at R/20 and R/40
 add_test(NAME pqs_lattice_overshoot_edge COMMAND sh ${CHECK} lattice ${PQS_EXE})
 add_test(NAME pqs_throat_convergence COMMAND sh ${CHECK} convergence ${PQS_EXE})
 set_tests_properties(pqs_throat_convergence PROPERTIES LABELS long TIMEOUT 3600)

@@ -65,7 +65,9 @@ throat)
 rotated)
   # a throat turned against the grid: its neck, thinner than a cell near
   # 2/g, is cut into cells that touch only diagonally (the initial guess
-  # once left the two sides apart there: +1.8 % at 30 degrees, R/40)
+  # once left the two sides apart there: +1.8 % at 30 degrees, R/40), and
+  # at R/20 its meniscus of 3 cells' radius once crept through below 2/g
+  # (-1.9 %, with a band of 6 cells)
   rotdisk "$1"
   throat_within 0.3 "$2"
   ;;
@@ -100,12 +102,10 @@ PY
   ;;
 lattice)
   # stationary triangular lattice (3 rows x 4 unit disks, gap 0.3) drains
-  # at 2/g = 6.667; the box cuts the bottom and top rows (grains on the
-  # domain edge), and the single step from C = 2 to 12 overshoots every
-  # throat at once, so only the step refinement can find 2/g. Within the
-  # grid error: the error falls from R/20 to R/40, and at R/40 (gaps of 12
-  # cells) it is within the issue's 1 %. At R/20 the relaxation creeps
-  # through the 60-degree throats below 2/g (-3.2 %, pqs/README.md).
+  # at 2/g = 6.667 within 1 % at R/20 and at R/40; the box cuts the bottom
+  # and top rows (grains on the domain edge), and the single step from
+  # C = 2 to 12 overshoots every throat at once, so only the step
+  # refinement can find 2/g
   awk 'BEGIN { g = 0.3; s = 2 + g; dy = s * sqrt(3) / 2;
     printf "box 0 %.17g 0.3 %.17g\n", 4 * s + s / 2, 2 + 2 * dy - 0.3;
     for (j = 0; j < 3; j++) for (i = 0; i < 4; i++) printf "%.17g %.17g 1\n", 1 + i * s + (j % 2 ? s / 2 : 0), 1 + j * dy }' > pack.txt
@@ -114,12 +114,9 @@ lattice)
       || { cat out.txt err.txt; fail "pqs failed at R/$cpr"; }
     grep -q "NOT CONVERGED" out.txt && { cat out.txt; fail "a step did not converge at R/$cpr"; }
     c=$(tail -1 out.txt | sed 's/percolation_curvature=//')
-    err=$(awk -v c="$c" 'BEGIN { e = 2 / 0.3; printf "%.6e", (c - e) / e }')
-    echo "lattice R/$cpr percolation $c, 2/g 6.66667, relative error $err"
-    eval "err$cpr=$err"
+    awk -v c="$c" -v n=$cpr 'BEGIN { e = 2 / 0.3; err = (c - e) / e; printf "lattice R/%d percolation %s, 2/g %g, relative error %+.2e\n", n, c, e, err; exit !(err < 0.01 && err > -0.01) }' \
+      || { cat out.txt; fail "lattice percolation not within 1% of 2/g at R/$cpr"; }
   done
-  awk -v a="$err20" -v b="$err40" 'BEGIN { a = a < 0 ? -a : a; b = b < 0 ? -b : b; exit !(b < 0.01 && b <= a) }' \
-    || fail "lattice percolation not within 1% of 2/g at R/40, or the error did not fall from R/20"
   ;;
 underresolved)
   twodisk 0.08 1 1
