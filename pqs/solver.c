@@ -34,12 +34,13 @@ PetscErrorCode PqsParamsDefault(PqsParams *p)
   p->cfl          = 0.9;
   /* Between reinitialisations the level sets beside a steady meniscus
    * drift apart (each moves by its own curvature, 1/(R +- d), not C) and
-   * phi flattens at the interface; cells past the band stay frozen and
-   * hold that drift. With 6 cells it let menisci of 3 cells' radius creep
-   * through throats below 2/g (-1.9 % on a throat turned 30 degrees at
-   * R/20, drainage of the Figure 8 pack from 0.955 x 2/g); 4 leaves the
-   * ENO stencil's 2 cells and the motion between two band rebuilds. */
-  p->band         = 4;
+   * phi flattens at the interface; the frozen cells past the band hold
+   * that drift. With 6 cells menisci of 3 cells' radius crept through
+   * throats below 2/g (-1.9 % on a throat turned 30 degrees at R/20, the
+   * Figure 8 pack draining from 0.955 x 2/g); with 4, menisci of 8 to 10
+   * cells' radius on the Figure 10 section did not settle (three steps
+   * at -pqs_max_it). 5 did neither in the cases of pqs/README.md. */
+  p->band         = 5;
   p->overlap      = 0.8;
   PetscFunctionReturn(0);
 }

@@ -150,7 +150,7 @@ unknown)
 help)
   "$pqs" -help > out.txt 2>&1 || fail "-help failed"
   for k in pqs_pack pqs_box pqs_dx pqs_cells_per_radius pqs_inlet pqs_outlet pqs_c_start pqs_c_step pqs_c_max pqs_c_tol pqs_sw_jump pqs_sw_tol \
-    pqs_ckin pqs_tol pqs_max_it pqs_check_every pqs_reinit_shift pqs_cfl pqs_overlap pqs_guess pqs_snapshots pqs_out pqs_hdf5; do
+    pqs_ckin pqs_tol pqs_max_it pqs_check_every pqs_reinit_shift pqs_band pqs_cfl pqs_overlap pqs_guess pqs_snapshots pqs_out pqs_hdf5; do
     grep -qE -- "-$k([^a-z_]|\$)" out.txt || fail "-help does not list -$k"
   done
   echo "ok: -help lists every option"
