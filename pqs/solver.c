@@ -37,9 +37,10 @@ PetscErrorCode PqsParamsDefault(PqsParams *p)
    * phi flattens at the interface; the frozen cells past the band hold
    * that drift. With 6 cells menisci of 3 cells' radius crept through
    * throats below 2/g (-1.9 % on a throat turned 30 degrees at R/20, the
-   * Figure 8 pack draining from 0.955 x 2/g); with 4, menisci of 8 to 10
-   * cells' radius on the Figure 10 section did not settle (three steps
-   * at -pqs_max_it). 5 did neither in the cases of pqs/README.md. */
+   * Figure 8 pack draining from 0.955 x 2/g); with 4, five steps of the
+   * Figure 10 runs did not settle (four of them at C = 2 to 2.6, menisci
+   * of 8 to 10 cells' radius). 5 did neither in the cases of
+   * pqs/README.md. */
   p->band         = 5;
   p->overlap      = 0.8;
   PetscFunctionReturn(0);
