@@ -60,7 +60,7 @@ static PetscErrorCode GetOptions(Options *o, PetscBool *help)
   PetscCall(PetscOptionsInt("-pqs_check_every", "steps between steady-state checks", NULL, o->par.check_every, &o->par.check_every, NULL));
   PetscCall(PetscOptionsReal("-pqs_reinit_shift", "reinitialise once the interface may have moved this many cells", NULL, o->par.reinit_shift,
                              &o->par.reinit_shift, NULL));
-  PetscCall(PetscOptionsReal("-pqs_band", "half width of the narrow band around the free interface, in cells", NULL, o->par.band, &o->par.band, NULL));
+  PetscCall(PetscOptionsInt("-pqs_band", "half width of the narrow band around the free interface, in cells", NULL, o->par.band, &o->par.band, NULL));
   PetscCall(PetscOptionsReal("-pqs_cfl", "fraction of the explicit stability limit", NULL, o->par.cfl, &o->par.cfl, NULL));
   PetscCall(PetscOptionsReal("-pqs_overlap", "a move is refused below this fraction of the radii sum", NULL, o->par.overlap, &o->par.overlap, NULL));
   PetscCall(PetscOptionsBool("-pqs_guess", "start each step from the geometric drainage estimate", NULL, o->guess, &o->guess, NULL));
@@ -78,7 +78,7 @@ static PetscErrorCode GetOptions(Options *o, PetscBool *help)
   PetscCheck(o->par.ckin >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-pqs_ckin must be >= 0, got %g", o->par.ckin);
   PetscCheck(o->par.tol > 0 && o->par.sw_tol > 0 && o->par.max_it > 0 && o->par.check_every > 0 && o->par.reinit_shift > 0, PETSC_COMM_SELF,
              PETSC_ERR_ARG_OUTOFRANGE, "-pqs_tol, -pqs_sw_tol, -pqs_max_it, -pqs_check_every, -pqs_reinit_shift must be positive");
-  PetscCheck(o->par.band >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-pqs_band must be at least 3 cells (the ENO stencil's 2 and one to move in), got %g",
+  PetscCheck(o->par.band >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-pqs_band must be at least 3 cells (the ENO stencil's 2 and one to move in), got %" PetscInt_FMT,
              o->par.band);
   PetscCheck(o->par.cfl > 0 && o->par.cfl <= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-pqs_cfl must be in (0, 1], got %g", o->par.cfl);
   o->inlet  = (PqsSide)inlet;

@@ -87,7 +87,7 @@ typedef struct {
   PetscInt check_every;
   double   reinit_shift; /* reinitialise after the interface moved this many cells */
   double   cfl;
-  double   band;      /* narrow band half width, in cells */
+  PetscInt band;      /* narrow band half width, in cells */
   double   overlap;   /* 0.8: the seed's refusal threshold */
 } PqsParams;
 

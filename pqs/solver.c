@@ -35,12 +35,9 @@ PetscErrorCode PqsParamsDefault(PqsParams *p)
   /* Between reinitialisations the level sets beside a steady meniscus
    * drift apart (each moves by its own curvature, 1/(R +- d), not C) and
    * phi flattens at the interface; the frozen cells past the band hold
-   * that drift. With 6 cells menisci of 3 cells' radius crept through
-   * throats below 2/g (-1.9 % on a throat turned 30 degrees at R/20, the
-   * Figure 8 pack draining from 0.955 x 2/g); with 4, five steps of the
-   * Figure 10 runs did not settle (four of them at C = 2 to 2.6, menisci
-   * of 8 to 10 cells' radius). 5 did neither in the cases of
-   * pqs/README.md. */
+   * that drift. A wider band let small menisci creep through throats
+   * below 2/g, a narrower one kept large menisci from settling
+   * (pqs/README.md, "Motion"). */
   p->band         = 5;
   p->overlap      = 0.8;
   PetscFunctionReturn(0);
@@ -357,7 +354,7 @@ static int CompareIndex(const void *a, const void *b)
 static PetscErrorCode BuildBand(PqsSolver s, PetscBool full)
 {
   const PqsGrid *g = &s->g;
-  const PetscInt sy = g->nx + 2 * PQS_GHOST, w = (PetscInt)ceil(s->p.band), off[5] = {0, 1, -1, sy, -sy};
+  const PetscInt sy = g->nx + 2 * PQS_GHOST, w = s->p.band, off[5] = {0, 1, -1, sy, -sy};
 
   PetscFunctionBeginUser;
   if (full) {
@@ -455,7 +452,7 @@ static PetscBool Free(PqsSolver s, PetscInt k)
 
 static PetscErrorCode Reinitialise(PqsSolver s)
 {
-  const PetscInt iters = (PetscInt)ceil(2 * s->p.band) + 2;
+  const PetscInt iters = 2 * s->p.band + 2;
 
   PetscFunctionBeginUser;
   PetscCall(BuildBand(s, PETSC_TRUE));
@@ -578,8 +575,10 @@ typedef struct {
  * turned against the grid cuts the thin neck into cells that touch only
  * diagonally), so the walk joins every component it meets and goes on
  * until the line's clearance exceeds R by two cells, where the centres
- * form a band wide enough to be joined cell to cell. The points whose
- * cell holds no centre are kept, so that the neck itself is drained too. */
+ * form a band wide enough to be joined cell to cell (along a wall the
+ * clearance stays w/2, and the walk runs to its reach); it stops at
+ * trapped cells, which hold no centres. The points whose cell holds no
+ * centre are kept, so that the neck itself is drained too. */
 static PetscErrorCode Bridge(PqsSolver s, double R, double x, double y, double tx, double ty, double reach, Bridges *br)
 {
   const PqsGrid *g = &s->g;
@@ -593,7 +592,7 @@ static PetscErrorCode Bridge(PqsSolver s, double R, double x, double y, double t
       const PetscInt i = (PetscInt)floor((px - g->x0) / g->dx), j = (PetscInt)floor((py - g->y0) / g->dx);
       PetscInt       k;
       double         clear;
-      if (i < 0 || j < 0 || i >= g->nx || j >= g->ny) break;
+      if (i < 0 || j < 0 || i >= g->nx || j >= g->ny || s->trap_w[PqsIdx(g, i, j)] || s->trap_nw[PqsIdx(g, i, j)]) break;
       clear = SolidDistance(s, px, py);
       if (clear < R) break;
       k = PqsIdx(g, i, j);

@@ -65,9 +65,9 @@ throat)
 rotated)
   # a throat turned against the grid: its neck, thinner than a cell near
   # 2/g, is cut into cells that touch only diagonally (the initial guess
-  # once left the two sides apart there: +1.8 % at 30 degrees, R/40), and
+  # once left the two sides apart there: +1.3 % at 30 degrees, R/40), and
   # at R/20 its meniscus of 3 cells' radius once crept through below 2/g
-  # (-1.9 %, with a band of 6 cells)
+  # (-2.0 %, with a band of 6 cells)
   rotdisk "$1"
   throat_within 0.3 "$2"
   ;;
