@@ -592,10 +592,11 @@ static PetscErrorCode Bridge(PqsSolver s, double R, double x, double y, double t
       const PetscInt i = (PetscInt)floor((px - g->x0) / g->dx), j = (PetscInt)floor((py - g->y0) / g->dx);
       PetscInt       k;
       double         clear;
-      if (i < 0 || j < 0 || i >= g->nx || j >= g->ny || s->trap_w[PqsIdx(g, i, j)] || s->trap_nw[PqsIdx(g, i, j)]) break;
+      if (i < 0 || j < 0 || i >= g->nx || j >= g->ny) break;
+      k = PqsIdx(g, i, j);
+      if (s->trap_w[k] || s->trap_nw[k]) break;
       clear = SolidDistance(s, px, py);
       if (clear < R) break;
-      k = PqsIdx(g, i, j);
       if (s->comp[k] >= 0) {
         if (hit >= 0) s->uf[Root(s->uf, s->comp[k])] = Root(s->uf, hit);
         hit = s->comp[k];
