@@ -14,6 +14,7 @@ struct _p_PqsSolver {
   PnDisk   *disk, *disk0, *disk_save; /* current, initial, saved */
   double    cap;                      /* psi is exact down to -cap */
   double    sw_stop;                  /* PqsSolverSetStop */
+  double    outlet_skip;              /* Free: cells from the outlet face left out */
   double   *phi, *psi, *phi0, *rate, *edt, *work;
   double   *phi_save, *psi_save;
   PetscInt *near, *near_save, *band, nband, *stack, *iwork, *comp, *uf;
@@ -54,17 +55,17 @@ static PetscErrorCode ApplyMask(PqsSolver s)
   PetscFunctionReturn(0);
 }
 
-/* Ghost cells beyond a wall are solid, so that cells along a wall count
- * as contact-line cells like those along a grain. */
+/* Ghost cells beyond a wall are solid: their depth beyond it. */
 static void MaskGhosts(PqsSolver s)
 {
   const PqsGrid *g = &s->g;
   for (PetscInt j = -PQS_GHOST; j < g->ny + PQS_GHOST; j++)
     for (PetscInt i = -PQS_GHOST; i < g->nx + PQS_GHOST; i++) {
-      const double out[4] = {(double)-i, (double)(i - g->nx + 1), (double)-j, (double)(j - g->ny + 1)};
+      const double x = g->x0 + (i + 0.5) * g->dx, y = g->y0 + (j + 0.5) * g->dx;
+      const double out[4] = {g->box[0] - x, x - g->box[1], g->box[2] - y, y - g->box[3]};
       if (i >= 0 && j >= 0 && i < g->nx && j < g->ny) continue;
       for (int side = 0; side < 4; side++)
-        if (g->side[side] == PQS_WALL && out[side] > 0) s->psi[PqsIdx(g, i, j)] = PetscMax(s->psi[PqsIdx(g, i, j)], (out[side] - 0.5) * g->dx);
+        if (g->side[side] == PQS_WALL && out[side] > 0) s->psi[PqsIdx(g, i, j)] = PetscMax(s->psi[PqsIdx(g, i, j)], out[side]);
     }
 }
 
@@ -109,12 +110,22 @@ PetscErrorCode PqsSolverCreate(const PnPack *pack, const double box[4], double d
   }
   PetscCheck(g->nx >= 4 && g->ny >= 4, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "grid of %" PetscInt_FMT " x %" PetscInt_FMT " cells is too coarse", g->nx,
              g->ny);
-  g->x0 = box[0];
-  g->y0 = box[2];
   PetscCall(PetscArraycpy(g->box, box, 4));
   for (int k = 0; k < 4; k++) g->side[k] = PQS_WALL;
   g->side[inlet]  = PQS_INLET;
   g->side[outlet] = PQS_OUTLET;
+  /* A wall is solid cells inside the grid, as deep as the band reaches
+   * into a grain, so that the level set meets it as it meets a grain (at
+   * 0 degrees); ghost cells that mirrored phi made walls meet the NW at
+   * 90 degrees, and a disk with gaps g to two walls drained at about 1/g. */
+  {
+    const PetscInt pad[4] = {g->side[PQS_LEFT] == PQS_WALL ? p->band + 2 : 0, g->side[PQS_RIGHT] == PQS_WALL ? p->band + 2 : 0,
+                             g->side[PQS_BOTTOM] == PQS_WALL ? p->band + 2 : 0, g->side[PQS_TOP] == PQS_WALL ? p->band + 2 : 0};
+    g->nx += pad[PQS_LEFT] + pad[PQS_RIGHT];
+    g->ny += pad[PQS_BOTTOM] + pad[PQS_TOP];
+    g->x0 = box[0] - pad[PQS_LEFT] * g->dx;
+    g->y0 = box[2] - pad[PQS_BOTTOM] * g->dx;
+  }
   /* the initial guess needs the distance to solids up to 1/c_min, the band
    * a few cells */
   s->cap = PetscMax(c_min > 0 ? 1.0 / c_min : 0, (p->band + 2) * g->dx) + 2 * g->dx;
@@ -443,6 +454,11 @@ static PetscBool Free(PqsSolver s, PetscInt k)
   PetscInt        i, j;
   if (!(s->psi[k] < -1.5 * s->g.dx)) return PETSC_FALSE;
   CellIJ(&s->g, k, &i, &j);
+  {
+    const PqsGrid *g = &s->g;
+    const double   from_outlet[4] = {i + 0.5, g->nx - i - 0.5, j + 0.5, g->ny - j - 0.5};
+    if (from_outlet[FindSide(g, PQS_OUTLET)] < s->outlet_skip) return PETSC_FALSE;
+  }
   /* sign changes against the outlet's ghost cells do not count (after
    * percolation the NW leaves the box there and no meniscus stands), nor
    * against trapped cells (that interface is held by the trapping) */
@@ -483,6 +499,10 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
   PetscBool    may_stop;
 
   PetscFunctionBeginUser;
+  /* a meniscus from a wall to the outlet face ends on the reservoir, whose
+   * ghosts reset it every step: within its radius of the face the
+   * saturation test judges alone */
+  s->outlet_skip = 1.0 / (c * dx) + 1.5;
   PetscCall(Reinitialise(s));
   PetscCall(PqsSolverSaturation(s, &sw_last, NULL));
   info->converged = info->stopped = PETSC_FALSE;

@@ -71,33 +71,47 @@ rotated)
   rotdisk "$1"
   throat_within 0.3 "$2"
   ;;
+wall)
+  # a unit disk with gaps g to the bottom and top walls: walls are perfectly
+  # wetting solids, so the NW passes at 2/g as between two disks (ghost
+  # cells that mirrored phi made them meet the NW at 90 degrees: 3.58 at
+  # R/20 for g = 0.3, about 1/g)
+  awk -v g="$1" 'BEGIN { printf "box -1.2 1.2 %.17g %.17g\n0 0 1\n", -1 - g, 1 + g }' > pack.txt
+  throat_within "$1" "$2"
+  ;;
 arc)
   # below critical the meniscus is an arc of radius 1/C tangent to both
-  # disks, centred at x = -sqrt((1 + 1/C)^2 - 1.15^2) on the axis. Sw counts
-  # cells, so it can differ from the exact area by up to half a cell per
-  # cell the arc crosses: about 9 cells of the ~1000 pore cells, 0.005
+  # disks, centred at x = -sqrt((1 + 1/C)^2 - 1.15^2) on the axis. Compared
+  # cell by cell on the rows |y| < 0.75 (away from the corners where the
+  # walls cut the disks, which keep wetting phase of their own): a cell may
+  # differ only within 1.5 cells of the arc, and the NW counts by at most
+  # half the cells the arc crosses
   twodisk 0.3 1 1
-  "$pqs" -pqs_pack pack.txt -pqs_cells_per_radius 20 -pqs_c_start 4 -pqs_c_step 1 -pqs_c_max 4 -pqs_out o > out.txt 2>&1 || fail "pqs failed"
+  "$pqs" -pqs_pack pack.txt -pqs_cells_per_radius 20 -pqs_c_start 4 -pqs_c_step 1 -pqs_c_max 4 -pqs_hdf5 -pqs_out o > out.txt 2>&1 || fail "pqs failed"
   grep -q "NOT CONVERGED" out.txt && fail "not converged"
-  python3 - o/pqs.csv <<'PY' || fail "meniscus area differs from the circular arc"
-import csv, math, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-sw = float(rows[-1]["sw"])
-# exact pore-area fractions by fine quadrature of the same box
-R = 0.25; xc = -math.sqrt((1 + R) ** 2 - 1.15 ** 2)
-n = 1200; X0, X1, Y0, Y1 = -1.2, 1.2, -1.5, 1.5
-h = (X1 - X0) / n; pore = nw = 0
-for i in range(n):
-    x = X0 + (i + .5) * h
-    for j in range(int((Y1 - Y0) / h)):
-        y = Y0 + (j + .5) * h
-        if math.hypot(x, y + 1.15) < 1 or math.hypot(x, y - 1.15) < 1: continue
-        pore += 1
-        # NW: inlet side of the tangent ball (left of its centre, or inside it)
-        if x < xc or math.hypot(x - xc, y) < R: nw += 1
-sw_exact = 1 - nw / pore
-print("Sw level set %.4f, arc %.4f" % (sw, sw_exact))
-sys.exit(0 if abs(sw - sw_exact) < 0.005 else 1)
+  ${PY:-/usr/bin/python3} - o/pqs.h5 <<'PY' || fail "meniscus differs from the circular arc"
+import math, sys
+import h5py
+f = h5py.File(sys.argv[1], "r")
+st = f["step_0000"]; phi = st["phi"][:]; psi = st["psi"][:]
+dx = float(f.attrs["dx"]); x0 = float(f.attrs["x0"]); y0 = float(f.attrs["y0"])
+R = 1 / float(st.attrs["curvature"]); xc = -math.sqrt((1 + R) ** 2 - 1.15 ** 2)
+bad = crossed = nw_ls = nw_exact = 0
+for j in range(phi.shape[0]):
+    y = y0 + (j + 0.5) * dx
+    if abs(y) >= 0.75: continue
+    for i in range(phi.shape[1]):
+        x = x0 + (i + 0.5) * dx
+        if psi[j, i] >= 0: continue
+        d = math.hypot(x - xc, y)
+        exact = x < xc or d < R
+        on_arc = abs(d - R) < 1.5 * dx and x > xc
+        crossed += abs(d - R) < dx / math.sqrt(2) and x > xc
+        nw_ls += phi[j, i] < 0
+        nw_exact += exact
+        if (phi[j, i] < 0) != exact and not on_arc: bad += 1
+print("NW cells level set %d, arc %d, cells the arc crosses %d, differing away from it %d" % (nw_ls, nw_exact, crossed, bad))
+sys.exit(0 if bad == 0 and abs(nw_ls - nw_exact) <= 0.5 * crossed else 1)
 PY
   ;;
 lattice)
