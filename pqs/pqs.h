@@ -18,8 +18,8 @@ typedef enum { PQS_LEFT, PQS_RIGHT, PQS_BOTTOM, PQS_TOP } PqsSide;
 typedef enum { PQS_WALL, PQS_INLET, PQS_OUTLET } PqsBoundary;
 
 typedef struct {
-  PetscInt    nx, ny; /* interior cells */
-  double      x0, y0, dx;
+  PetscInt    nx, ny; /* interior cells: the box and, beyond each wall, band + 2 cells of it */
+  double      x0, y0, dx; /* lower left corner of the interior cells */
   double      box[4];  /* xmin, xmax, ymin, ymax of the physical domain */
   PqsBoundary side[4]; /* indexed by PqsSide */
 } PqsGrid;
@@ -40,8 +40,9 @@ static inline PetscInt PqsSize(const PqsGrid *g)
  * index window [i0,i1) x [j0,j1) only (for local updates after a move). */
 void PqsMaskWindow(const PqsGrid *g, PetscInt n, const PnDisk *disk, double cap, PetscInt i0, PetscInt i1, PetscInt j0, PetscInt j1,
                    double *psi, PetscInt *near);
-/* Ghost values of phi: walls mirror, the inlet is a NW reservoir and the
- * outlet a wetting reservoir just beyond the box side. */
+/* Ghost values of phi: the inlet is a NW reservoir and the outlet a
+ * wetting reservoir just beyond the box side; beyond a wall, which the
+ * grid reaches into, the ghosts lie deep in the solid and mirror. */
 void PqsFillGhosts(const PqsGrid *g, double *phi);
 /* rate[c] = -(a - b kappa)|grad phi| at cell[c], c in [0, ncell): ENO2
  * Godunov upwinding for the normal term, central differences for kappa.
