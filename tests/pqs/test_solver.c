@@ -47,7 +47,9 @@ static void impose(PqsSolver s, double sign)
     }
 }
 
-/* cells of the given phase right of x = 0.3 (beyond the throat) */
+/* cells of the given phase within 0.6 of the circle's centre (beyond the
+ * throat, and away from the corners where the walls cut the disks, whose
+ * wetting phase is free and comes in from the outlet) */
 static PetscInt count(PqsSolver s, PetscBool nw)
 {
   const PqsGrid *g;
@@ -58,7 +60,7 @@ static PetscInt count(PqsSolver s, PetscBool nw)
   for (PetscInt j = 0; j < g->ny; j++)
     for (PetscInt i = 0; i < g->nx; i++) {
       const PetscInt k = PqsIdx(g, i, j);
-      if (g->x0 + (i + 0.5) * g->dx > 0.3 && psi[k] < 0 && (phi[k] < 0) == nw) n++;
+      if (hypot(g->x0 + (i + 0.5) * g->dx - 0.8, g->y0 + (j + 0.5) * g->dx) < 0.6 && psi[k] < 0 && (phi[k] < 0) == nw) n++;
     }
   return n;
 }
