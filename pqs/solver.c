@@ -14,7 +14,8 @@ struct _p_PqsSolver {
   PnDisk   *disk, *disk0, *disk_save; /* current, initial, saved */
   double    cap;                      /* psi is exact down to -cap */
   double    sw_stop;                  /* PqsSolverSetStop */
-  double    outlet_skip;              /* Free: cells from the outlet face left out */
+  PqsSide   outlet;
+  double    outlet_skip; /* Free: cells from the outlet face left out */
   double   *phi, *psi, *phi0, *rate, *edt, *work;
   double   *phi_save, *psi_save;
   PetscInt *near, *near_save, *band, nband, *stack, *iwork, *comp, *uf;
@@ -114,6 +115,7 @@ PetscErrorCode PqsSolverCreate(const PnPack *pack, const double box[4], double d
   for (int k = 0; k < 4; k++) g->side[k] = PQS_WALL;
   g->side[inlet]  = PQS_INLET;
   g->side[outlet] = PQS_OUTLET;
+  s->outlet       = outlet;
   /* A wall is solid cells inside the grid, as deep as the band reaches
    * into a grain, so that the level set meets it as it meets a grain (at
    * 0 degrees); ghost cells that mirrored phi made walls meet the NW at
@@ -455,9 +457,8 @@ static PetscBool Free(PqsSolver s, PetscInt k)
   if (!(s->psi[k] < -1.5 * s->g.dx)) return PETSC_FALSE;
   CellIJ(&s->g, k, &i, &j);
   {
-    const PqsGrid *g = &s->g;
-    const double   from_outlet[4] = {i + 0.5, g->nx - i - 0.5, j + 0.5, g->ny - j - 0.5};
-    if (from_outlet[FindSide(g, PQS_OUTLET)] < s->outlet_skip) return PETSC_FALSE;
+    const double from_side[4] = {i + 0.5, s->g.nx - i - 0.5, j + 0.5, s->g.ny - j - 0.5};
+    if (from_side[s->outlet] < s->outlet_skip) return PETSC_FALSE;
   }
   /* sign changes against the outlet's ghost cells do not count (after
    * percolation the NW leaves the box there and no meniscus stands), nor
