@@ -13,6 +13,17 @@ mkdir -p "$out"
 dempore="$top/build/coupler/dempore"
 # get KEY: the value of KEY=... in $last, a run's key=value result line
 get() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<" $last"; }
+# progress LOG WHAT: from LOG's last progress line, the share of the step
+# loop (percent, without the sign) of WHAT = coupler or network, or with
+# WHAT = ms the wall time per coupling step in ms
+progress() {
+  case $2 in
+  ms) grep '^t ' "$1" | tail -1 | sed 's/.* \([0-9.e+-]*\) ms\/coupling step.*/\1/' ;;
+  *) grep '^t ' "$1" | tail -1 | sed "s/.*$2 *\([0-9.]*\)%.*/\1/" ;;
+  esac
+}
+# seconds_since START: wall seconds from START (date +%s.%N) to now
+seconds_since() { awk -v a="$1" -v b="$(date +%s.%N)" 'BEGIN { print b - a }'; }
 
 # gas_runs [options]: reads one gas-fracture run per line of stdin,
 # "DIR [options]", and runs them ${JOBS:-2} at a time, each with

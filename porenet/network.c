@@ -876,19 +876,18 @@ static PetscErrorCode carry_state(PnNetwork net, PetscInt old_npore, const Petsc
  * group of pores flipped with one another tile the same area before and
  * after. A group of brine pores pools what it held (shared in proportion
  * to the new volumes) and its brine pressure (the mean weighted by the
- * positive previous volumes), so brine is conserved within each group; a group with
- * gas or filling pores shares its gas and brine as a remeshed region does
- * (share_brine), the gas to the pores that were gas. O(flips), the origin
- * map O(pores). */
+ * positive previous volumes), so brine is conserved within each group; a
+ * group with gas or filling pores shares its gas and brine as a remeshed
+ * region does (share_brine), the gas to the pores that were gas.
+ * O(flips), the origin map O(pores). */
 static PetscErrorCode carry_state_flips(PnNetwork net, PetscInt nflips, const PetscInt *pairs, PnUpdateInfo *info)
 {
   /* of the brine pores: previous volume, the pressure's weight (the
    * previous volume where positive: a swept volume below zero, of a pore
    * closed by overlaps, would take the mean outside the pores' pressures)
    * and its product with the pressure, then the mean; stored by
-   * compression; of all: new
-   * volume, gas and brine held, pores not brine, the group's first place
-   * in pick and its size */
+   * compression; of all: new volume, gas and brine held, pores not brine,
+   * the group's first place in pick and its size */
   enum { VOLUME, WEIGHT, P_MEAN, STORED, NEW_VOLUME, GAS, HELD, NONBRINE, FIRST, COUNT, NSUM };
   PetscInt *parent = net->cluster, *slot = net->sealed, *member, nmember = 0, nslot = 0;
   double   *sum;

@@ -78,8 +78,6 @@ static PetscErrorCode GetOptions(Options *o, PetscBool *help)
   PetscCheck(o->par.ckin >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-pqs_ckin must be >= 0, got %g", o->par.ckin);
   PetscCheck(o->par.tol > 0 && o->par.sw_tol > 0 && o->par.max_it > 0 && o->par.check_every > 0 && o->par.reinit_shift > 0, PETSC_COMM_SELF,
              PETSC_ERR_ARG_OUTOFRANGE, "-pqs_tol, -pqs_sw_tol, -pqs_max_it, -pqs_check_every, -pqs_reinit_shift must be positive");
-  PetscCheck(o->par.band >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
-             "-pqs_band must be at least 3 cells (the ENO stencil's 2 and one to move in), got %" PetscInt_FMT, o->par.band);
   PetscCheck(o->par.cfl > 0 && o->par.cfl <= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-pqs_cfl must be in (0, 1], got %g", o->par.cfl);
   o->inlet  = (PqsSide)inlet;
   o->outlet = (PqsSide)outlet;

@@ -56,20 +56,6 @@ static PetscErrorCode ApplyMask(PqsSolver s)
   PetscFunctionReturn(0);
 }
 
-/* Ghost cells beyond a wall are solid: their depth beyond it. */
-static void MaskGhosts(PqsSolver s)
-{
-  const PqsGrid *g = &s->g;
-  for (PetscInt j = -PQS_GHOST; j < g->ny + PQS_GHOST; j++)
-    for (PetscInt i = -PQS_GHOST; i < g->nx + PQS_GHOST; i++) {
-      const double x = g->x0 + (i + 0.5) * g->dx, y = g->y0 + (j + 0.5) * g->dx;
-      const double out[4] = {g->box[0] - x, x - g->box[1], g->box[2] - y, y - g->box[3]};
-      if (i >= 0 && j >= 0 && i < g->nx && j < g->ny) continue;
-      for (int side = 0; side < 4; side++)
-        if (g->side[side] == PQS_WALL && out[side] > 0) s->psi[PqsIdx(g, i, j)] = PetscMax(s->psi[PqsIdx(g, i, j)], out[side]);
-    }
-}
-
 PetscErrorCode PqsSolverCreate(const PnPack *pack, const double box[4], double dx, PqsSide inlet, PqsSide outlet, const PqsParams *p, double c_min,
                                PqsSolver *out)
 {
@@ -81,6 +67,8 @@ PetscErrorCode PqsSolverCreate(const PnPack *pack, const double box[4], double d
   PetscFunctionBeginUser;
   PetscCheck(inlet != outlet, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "-pqs_inlet and -pqs_outlet must be different sides");
   PetscCheck(dx > 0 && isfinite(dx), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "grid spacing must be positive, got %g", dx);
+  PetscCheck(p->band >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+             "-pqs_band must be at least 3 cells (the ENO stencil's 2 and one to move in), got %" PetscInt_FMT, p->band);
   PetscCheck(box[1] > box[0] && box[3] > box[2], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "box needs xmin < xmax and ymin < ymax, got %g,%g,%g,%g", box[0],
              box[1], box[2], box[3]);
   PetscCheck(pack->n > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "the pack has no disks");
@@ -154,7 +142,6 @@ PetscErrorCode PqsSolverCreate(const PnPack *pack, const double box[4], double d
     s->phi[k]  = s->cap; /* all wetting: the NW enters from the inlet ghosts */
   }
   PqsMaskWindow(g, s->n, s->disk, s->cap, 0, g->nx, 0, g->ny, s->psi, s->near);
-  MaskGhosts(s);
   PetscCall(ApplyMask(s));
   *out = s;
   PetscFunctionReturn(0);
@@ -357,13 +344,14 @@ static int CompareIndex(const void *a, const void *b)
  *
  * A build that is not full (within one relaxation, after Reinitialise's
  * full one) tests for seeds only the last seeds, the band and its
- * 4-neighbours, and the cells along the domain's sides, instead of the
+ * 4-neighbours, and the cells along the inlet and outlet, instead of the
  * whole grid, which took a quarter of a Figure 8 run. That finds every
  * seed as long as, within a relaxation, phi changes only at band cells
  * (psi, the traps and label do not change at all; the mask's max keeps
- * the sign where psi < 0, and wall ghosts lie in the solid), and the side
- * cells cover the ghosts, which may have been filled only after the full
- * build. Seeds in index order, so the band is the one a full scan makes. */
+ * the sign where psi < 0), and the cells along the inlet and outlet cover
+ * their ghosts, which may have been filled only after the full build (the
+ * walls lie inside the grid, their ghosts beyond the band's reach). Seeds
+ * in index order, so the band is the one a full scan makes. */
 static PetscErrorCode BuildBand(PqsSolver s, PetscBool full)
 {
   const PqsGrid *g = &s->g;
@@ -379,13 +367,11 @@ static PetscErrorCode BuildBand(PqsSolver s, PetscBool full)
   } else {
     PetscInt nc = 0;
     for (PetscInt q = 0; q < s->nseed; q++) AddCandidate(s, s->seed[q], &nc);
-    for (PetscInt i = 0; i < g->nx; i++) {
-      AddCandidate(s, PqsIdx(g, i, 0), &nc);
-      AddCandidate(s, PqsIdx(g, i, g->ny - 1), &nc);
-    }
-    for (PetscInt j = 0; j < g->ny; j++) {
-      AddCandidate(s, PqsIdx(g, 0, j), &nc);
-      AddCandidate(s, PqsIdx(g, g->nx - 1, j), &nc);
+    for (PetscInt side = 0; side < 4; side++) {
+      PetscInt k0, st, cnt;
+      if (g->side[side] == PQS_WALL) continue;
+      SideCells(g, (PqsSide)side, &k0, &st, &cnt);
+      for (PetscInt c = 0; c < cnt; c++) AddCandidate(s, k0 + c * st, &nc);
     }
     for (PetscInt q = 0; q < s->nband; q++) {
       s->label[s->band[q]] = 0;

@@ -20,10 +20,10 @@ for run in ${INTERVALS:-1000 100 10 1 1000:split 100:split 10:split}; do
       "$(grep -m1 -A1 'Error Message' "$o/run.log" | tail -1 | sed 's/^\[0\]PETSC ERROR: //; s/;.*//')"
     continue
   fi
-  end=$(date +%s.%N)
+  t=$(seconds_since "$start")
   last=$(grep '^k=' "$o/run.log")
-  share=$(grep '^t ' "$o/run.log" | tail -1 | sed 's/.*coupler *\([0-9.]*%\).*/\1/')
-  awk -v n="${run/:/ }" -v t="$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" -v share="$share" -v ei="$(get err_qin)" -v eo="$(get err_qout)" \
+  share="$(progress "$o/run.log" coupler)%"
+  awk -v n="${run/:/ }" -v t="$t" -v share="$share" -v ei="$(get err_qin)" -v eo="$(get err_qout)" \
     -v ep="$(get err_p)" -v cf="$(get c_fit)" -v c="$(get c)" 'BEGIN { printf "%-12s %9.1f %9s %9.4f %9.4f %9.4f %9.4f\n", n, t, share, ei, eo, ep, cf / c }'
 done
 runs=()

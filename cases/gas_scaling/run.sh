@@ -22,12 +22,11 @@ for n in ${SIZES:-400 1600 6400}; do
   start=$(date +%s.%N)
   "$dempore" -options_file "$top/cases/gas_fracture/case.opts" -dem_grains "$n" -coupler_steps "$steps" -coupler_report "$report" \
     -dempore_out "$o" "$@" >"$o/run.log" 2>&1 || { echo "$n grains: failed, see $o/run.log"; continue; }
-  end=$(date +%s.%N)
+  t=$(seconds_since "$start")
   last=$(grep '^axis_angle_deg=' "$o/run.log")
-  progress=$(grep '^t ' "$o/run.log" | tail -1) || { echo "$n grains: no progress line, see $o/run.log"; continue; }
-  awk -v n="$n" -v t="$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" -v iv="$interval" \
-    -v ms="$(sed 's/.* \([0-9.e+-]*\) ms\/coupling step.*/\1/' <<<"$progress")" \
-    -v cs="$(sed 's/.*coupler *\([0-9.]*\)%.*/\1/' <<<"$progress")" -v ns="$(sed 's/.*network *\([0-9.]*\)%.*/\1/' <<<"$progress")" \
+  grep -q '^t ' "$o/run.log" || { echo "$n grains: no progress line, see $o/run.log"; continue; }
+  awk -v n="$n" -v t="$t" -v iv="$interval" -v ms="$(progress "$o/run.log" ms)" \
+    -v cs="$(progress "$o/run.log" coupler)" -v ns="$(progress "$o/run.log" network)" \
     -v inv="$(get invaded_pores)" -v br="$(get broken_bonds)" -v bt="$(get breakthrough)" \
     'BEGIN { printf "%7d %8.1f %11.4f %16.3f %7.1f%% %7.1f%% %8s %7s %12s\n", n, t, ms / iv, 1e3 * ms / iv / n, cs, ns, inv, br, bt }'
 done

@@ -15,10 +15,10 @@ for run in ${RUNS:-2 5 10 20 40 5:1 5:2 5:4}; do
   start=$(date +%s.%N)
   "$dempore" -options_file "$top/cases/gas_fracture/case.opts" -coupler_interval "$n" -gas_burst_cap "$cap" -dempore_out "$o" "$@" >"$o/run.log" 2>&1 ||
     { echo "interval $n cap $cap: failed, see $o/run.log"; continue; }
-  end=$(date +%s.%N)
+  t=$(seconds_since "$start")
   last=$(grep '^axis_angle_deg=' "$o/run.log")
-  share=$(grep '^t ' "$o/run.log" | tail -1 | sed 's/.*coupler *\([0-9.]*%\).*/\1/')
-  awk -v n="$n" -v c="$([ "$cap" = 0 ] && echo - || echo "$cap")" -v t="$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" -v sh="$share" \
+  share="$(progress "$o/run.log" coupler)%"
+  awk -v n="$n" -v c="$([ "$cap" = 0 ] && echo - || echo "$cap")" -v t="$t" -v sh="$share" \
     -v inv="$(get invaded_pores)" -v br="$(get broken_bonds)" -v ax="$(get axis_angle_deg)" -v ar="$(get aspect_ratio)" -v bp="$(get bonds_per_pore)" \
     -v cp="$(get capped_bursts)" 'BEGIN { printf "%9s %4s %8.1f %9s %8s %7s %9s %8s %15s %7s\n", n, c, t, sh, inv, br, ax, ar, bp, cp }'
 done
