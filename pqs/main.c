@@ -54,7 +54,7 @@ static PetscErrorCode GetOptions(Options *o, PetscBool *help)
   PetscCall(PetscOptionsReal("-pqs_c_tol", "relative curvature resolution of the automatic step refinement", NULL, o->c_tol, &o->c_tol, NULL));
   PetscCall(PetscOptionsReal("-pqs_sw_jump", "saturation drop in one step that triggers step refinement", NULL, o->sw_jump, &o->sw_jump, NULL));
   PetscCall(PetscOptionsReal("-pqs_ckin", "kinematic constant C_kin (length; 0: stationary grains)", NULL, o->par.ckin, &o->par.ckin, NULL));
-  PetscCall(PetscOptionsReal("-pqs_tol", "steady state: max interface speed / (b C)", NULL, o->par.tol, &o->par.tol, NULL));
+  PetscCall(PetscOptionsReal("-pqs_tol", "steady state: max free-interface move over a check window / (window b C dt)", NULL, o->par.tol, &o->par.tol, NULL));
   PetscCall(PetscOptionsReal("-pqs_sw_tol", "steady state: saturation change between checks", NULL, o->par.sw_tol, &o->par.sw_tol, NULL));
   PetscCall(PetscOptionsInt("-pqs_max_it", "pseudo-time steps per relaxation before giving up", NULL, o->par.max_it, &o->par.max_it, NULL));
   PetscCall(PetscOptionsInt("-pqs_check_every", "steps between steady-state checks", NULL, o->par.check_every, &o->par.check_every, NULL));

@@ -18,6 +18,8 @@ struct _p_PqsSolver {
   double    outlet_skip; /* Free: cells from the outlet face left out */
   double   *phi, *psi, *phi0, *rate, *edt, *work;
   double   *phi_save, *psi_save;
+  double   *phi_mark; /* phi at the start of the steadiness window */
+  PetscInt *marked, mark, mark_it; /* marked[k] == mark: cell k was in the band then */
   PetscInt *near, *near_save, *band, nband, *stack, *iwork, *comp, *uf;
   PetscInt *seed, nseed, *candidate; /* BuildBand's: the band's seeds, cells to test */
   char     *is_candidate;
@@ -128,6 +130,9 @@ PetscErrorCode PqsSolverCreate(const PnPack *pack, const double box[4], double d
   m = PetscMax(g->nx, g->ny);
   PetscCall(PetscMalloc6(N, &s->phi, N, &s->psi, N, &s->phi0, N, &s->rate, N, &s->edt, 3 * m + 1, &s->work));
   PetscCall(PetscMalloc2(N, &s->phi_save, N, &s->psi_save));
+  PetscCall(PetscMalloc2(N, &s->phi_mark, N, &s->marked));
+  PetscCall(PetscArrayzero(s->marked, N));
+  s->mark = 0;
   PetscCall(PetscMalloc5(N, &s->near, N, &s->near_save, N, &s->band, N, &s->stack, m, &s->iwork));
   PetscCall(PetscMalloc2(N, &s->comp, N, &s->uf));
   PetscCall(PetscMalloc3(N, &s->seed, N, &s->candidate, N, &s->is_candidate));
@@ -154,6 +159,7 @@ PetscErrorCode PqsSolverDestroy(PqsSolver *s)
   PetscCall(PetscFree3((*s)->disk, (*s)->disk0, (*s)->disk_save));
   PetscCall(PetscFree6((*s)->phi, (*s)->psi, (*s)->phi0, (*s)->rate, (*s)->edt, (*s)->work));
   PetscCall(PetscFree2((*s)->phi_save, (*s)->psi_save));
+  PetscCall(PetscFree2((*s)->phi_mark, (*s)->marked));
   PetscCall(PetscFree5((*s)->near, (*s)->near_save, (*s)->band, (*s)->stack, (*s)->iwork));
   PetscCall(PetscFree2((*s)->comp, (*s)->uf));
   PetscCall(PetscFree3((*s)->seed, (*s)->candidate, (*s)->is_candidate));
@@ -477,6 +483,40 @@ static PetscErrorCode Reinitialise(PqsSolver s)
   PetscFunctionReturn(0);
 }
 
+/* The steadiness test measures how far the free interface moved over a
+ * window of steps, not its speed in the last one: beside a solid, where
+ * the meniscus of a large curvature lies within two cells of the grains,
+ * the masked stencil settles into a cycle of a few steps that moves phi
+ * back and forth by ~4e-4 cell (the Fig 8 pack at C = 10.5 and R/20
+ * did so for 50000 steps with Sw constant to 1e-7), never to a fixed
+ * point. Starts a window at step it. */
+static void MarkWindow(PqsSolver s, PetscInt it)
+{
+  s->mark++;
+  s->mark_it = it;
+  for (PetscInt q = 0; q < s->nband; q++) {
+    const PetscInt k = s->band[q];
+    s->phi_mark[k]   = s->phi[k];
+    s->marked[k]     = s->mark;
+  }
+}
+
+/* Mean speed of the free interface since the window began, relative to
+ * the drive (speed a covers dt a per step); a free cell that was not in
+ * the band then has come from far: infinite. */
+static double WindowResidual(PqsSolver s, PetscInt it, double dt_a)
+{
+  const double span = (double)(it - s->mark_it) * dt_a;
+  double       r    = 0;
+  for (PetscInt q = 0; q < s->nband; q++) {
+    const PetscInt k = s->band[q];
+    if (!Free(s, k)) continue;
+    if (s->marked[k] != s->mark) return INFINITY;
+    r = PetscMax(r, fabs(s->phi[k] - s->phi_mark[k]) / span);
+  }
+  return r;
+}
+
 PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
 {
   const double b = 1.0, a = c * b, dx = s->g.dx;
@@ -491,12 +531,13 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
    * saturation test judges alone */
   s->outlet_skip = 1.0 / (c * dx) + 1.5;
   PetscCall(Reinitialise(s));
+  MarkWindow(s, 0);
   PetscCall(PqsSolverSaturation(s, &sw_last, NULL));
   info->converged = info->stopped = PETSC_FALSE;
   may_stop        = sw_last >= s->sw_stop ? PETSC_TRUE : PETSC_FALSE;
   for (it = 1; it <= s->p.max_it; it++) {
-    const PetscBool check = (PetscBool)(it % s->p.check_every == 0);
-    double          r     = 0;
+    const PetscBool check = (PetscBool)(it - s->mark_it == s->p.check_every);
+    double          r     = 0; /* this step's largest free move, over dt a */
     /* TVD Runge-Kutta 2 (Heun), masked after each stage: forward Euler
      * with second-order ENO is unstable as the grid is refined */
     PqsFillGhosts(&s->g, s->phi);
@@ -511,7 +552,6 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
       const PetscInt k = s->band[q];
       double         v = PetscMax(0.5 * (s->phi[k] + PetscMax(s->phi0[k] + dt * s->rate[q], s->psi[k])), s->psi[k]);
       if (!MayFlip(s, k, v)) v = s->phi[k];
-      /* the residual: interface speed relative to the drive a */
       if (Free(s, k)) r = PetscMax(r, fabs(v - s->phi[k]) / (dt * a));
       s->rate[q] = v;
     }
@@ -519,11 +559,12 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
     if (check) {
       double sw;
       PetscCall(PqsSolverSaturation(s, &sw, NULL));
-      res = r;
+      res = WindowResidual(s, it, dt * a);
+      MarkWindow(s, it);
       /* converged: the interface is still (residual) and the drained area
        * has stopped changing, twice in a row so that a creeping meniscus
        * passing a Haines point is not taken for a steady one */
-      if (r < s->p.tol && fabs(sw - sw_last) < s->p.sw_tol) calm++;
+      if (res < s->p.tol && fabs(sw - sw_last) < s->p.sw_tol) calm++;
       else calm = 0;
       sw_last = sw;
       if (calm >= 2) {
@@ -537,10 +578,12 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
     }
     /* reinitialising perturbs a converged state (the curvature is taken
      * from neighbours it changes), so do it only when the free interface
-     * may have moved far enough to leave the band's accurate part */
+     * may have moved far enough to leave the band's accurate part; the
+     * sum of each step's largest move bounds how far it went */
     drift += r * dt * a;
     if (drift > s->p.reinit_shift * dx) {
       PetscCall(Reinitialise(s));
+      MarkWindow(s, it);
       drift = 0;
     } else if (it % 5 == 0) PetscCall(BuildBand(s, PETSC_FALSE));
   }
