@@ -58,7 +58,7 @@ static PetscErrorCode GetOptions(Options *o, PetscBool *help)
   PetscCall(PetscOptionsReal("-pqs_sw_tol", "steady state: saturation change between checks", NULL, o->par.sw_tol, &o->par.sw_tol, NULL));
   PetscCall(PetscOptionsInt("-pqs_max_it", "pseudo-time steps per relaxation before giving up", NULL, o->par.max_it, &o->par.max_it, NULL));
   PetscCall(PetscOptionsInt("-pqs_check_every", "steps between steady-state checks", NULL, o->par.check_every, &o->par.check_every, NULL));
-  PetscCall(PetscOptionsReal("-pqs_reinit_shift", "reinitialise once the interface may have moved this many cells", NULL, o->par.reinit_shift,
+  PetscCall(PetscOptionsReal("-pqs_reinit_shift", "reinitialise once the free interface has moved this many cells", NULL, o->par.reinit_shift,
                              &o->par.reinit_shift, NULL));
   PetscCall(PetscOptionsInt("-pqs_band", "half width of the narrow band around the free interface, in cells", NULL, o->par.band, &o->par.band, NULL));
   PetscCall(PetscOptionsReal("-pqs_cfl", "fraction of the explicit stability limit", NULL, o->par.cfl, &o->par.cfl, NULL));

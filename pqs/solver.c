@@ -7,6 +7,14 @@
 
 #define PQS_FAR 1e20 /* "not in the set" for the distance transform */
 
+/* phi on the band at one step, to measure how far the free interface has
+ * moved since */
+typedef struct {
+  double   *phi;
+  PetscInt *stamp; /* stamp[k] == id: cell k was in the band then */
+  PetscInt  id, it;
+} PhiMark;
+
 struct _p_PqsSolver {
   PqsGrid   g;
   PqsParams p;
@@ -18,8 +26,7 @@ struct _p_PqsSolver {
   double    outlet_skip; /* Free: cells from the outlet face left out */
   double   *phi, *psi, *phi0, *rate, *edt, *work;
   double   *phi_save, *psi_save;
-  double   *phi_mark; /* phi at the start of the steadiness window */
-  PetscInt *marked, mark, mark_it; /* marked[k] == mark: cell k was in the band then */
+  PhiMark   window, reinit; /* at the last check, at the last reinitialisation */
   PetscInt *near, *near_save, *band, nband, *stack, *iwork, *comp, *uf;
   PetscInt *seed, nseed, *candidate; /* BuildBand's: the band's seeds, cells to test */
   char     *is_candidate;
@@ -34,7 +41,7 @@ PetscErrorCode PqsParamsDefault(PqsParams *p)
   p->sw_tol       = 1e-6;
   p->max_it       = 50000;
   p->check_every  = 20;
-  p->reinit_shift = 2;
+  p->reinit_shift = 4;
   p->cfl          = 0.9;
   /* Between reinitialisations the level sets beside a steady meniscus
    * drift apart (each moves by its own curvature, 1/(R +- d), not C) and
@@ -130,9 +137,10 @@ PetscErrorCode PqsSolverCreate(const PnPack *pack, const double box[4], double d
   m = PetscMax(g->nx, g->ny);
   PetscCall(PetscMalloc6(N, &s->phi, N, &s->psi, N, &s->phi0, N, &s->rate, N, &s->edt, 3 * m + 1, &s->work));
   PetscCall(PetscMalloc2(N, &s->phi_save, N, &s->psi_save));
-  PetscCall(PetscMalloc2(N, &s->phi_mark, N, &s->marked));
-  PetscCall(PetscArrayzero(s->marked, N));
-  s->mark = 0;
+  PetscCall(PetscMalloc4(N, &s->window.phi, N, &s->window.stamp, N, &s->reinit.phi, N, &s->reinit.stamp));
+  PetscCall(PetscArrayzero(s->window.stamp, N));
+  PetscCall(PetscArrayzero(s->reinit.stamp, N));
+  s->window.id = s->reinit.id = 0;
   PetscCall(PetscMalloc5(N, &s->near, N, &s->near_save, N, &s->band, N, &s->stack, m, &s->iwork));
   PetscCall(PetscMalloc2(N, &s->comp, N, &s->uf));
   PetscCall(PetscMalloc3(N, &s->seed, N, &s->candidate, N, &s->is_candidate));
@@ -159,7 +167,7 @@ PetscErrorCode PqsSolverDestroy(PqsSolver *s)
   PetscCall(PetscFree3((*s)->disk, (*s)->disk0, (*s)->disk_save));
   PetscCall(PetscFree6((*s)->phi, (*s)->psi, (*s)->phi0, (*s)->rate, (*s)->edt, (*s)->work));
   PetscCall(PetscFree2((*s)->phi_save, (*s)->psi_save));
-  PetscCall(PetscFree2((*s)->phi_mark, (*s)->marked));
+  PetscCall(PetscFree4((*s)->window.phi, (*s)->window.stamp, (*s)->reinit.phi, (*s)->reinit.stamp));
   PetscCall(PetscFree5((*s)->near, (*s)->near_save, (*s)->band, (*s)->stack, (*s)->iwork));
   PetscCall(PetscFree2((*s)->comp, (*s)->uf));
   PetscCall(PetscFree3((*s)->seed, (*s)->candidate, (*s)->is_candidate));
@@ -483,45 +491,29 @@ static PetscErrorCode Reinitialise(PqsSolver s)
   PetscFunctionReturn(0);
 }
 
-/* The steadiness test measures how far the free interface moved over a
- * window of steps, not its speed in the last one: beside a solid, where
- * the meniscus of a large curvature lies within two cells of the grains,
- * the masked stencil settles into a cycle of a few steps that moves phi
- * back and forth by ~4e-4 cell (the Fig 8 pack at C = 10.5 and R/20
- * did so for 50000 steps with Sw constant to 1e-7), never to a fixed
- * point. Starts a window at step it. */
-static void MarkWindow(PqsSolver s, PetscInt it)
+static void MarkTake(PqsSolver s, PhiMark *m, PetscInt it)
 {
-  s->mark++;
-  s->mark_it = it;
+  m->id++;
+  m->it = it;
   for (PetscInt q = 0; q < s->nband; q++) {
     const PetscInt k = s->band[q];
-    s->phi_mark[k]   = s->phi[k];
-    s->marked[k]     = s->mark;
+    m->phi[k]        = s->phi[k];
+    m->stamp[k]      = m->id;
   }
 }
 
-/* Mean speed of the free interface since the window began, relative to
- * the drive (speed a covers dt a per step); a free cell that was not in
- * the band then has come from far: infinite. */
-static double WindowResidual(PqsSolver s, PetscInt it, double dt_a)
+/* How far cell k's phi, now v, has moved since the mark; a cell that was
+ * not in the band then is far from where the interface was: infinite. */
+static double MarkMove(const PhiMark *m, PetscInt k, double v)
 {
-  const double span = (double)(it - s->mark_it) * dt_a;
-  double       r    = 0;
-  for (PetscInt q = 0; q < s->nband; q++) {
-    const PetscInt k = s->band[q];
-    if (!Free(s, k)) continue;
-    if (s->marked[k] != s->mark) return INFINITY;
-    r = PetscMax(r, fabs(s->phi[k] - s->phi_mark[k]) / span);
-  }
-  return r;
+  return m->stamp[k] == m->id ? fabs(v - m->phi[k]) : INFINITY;
 }
 
 PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
 {
   const double b = 1.0, a = c * b, dx = s->g.dx;
   const double dt = s->p.cfl * PetscMin(dx * dx / (4 * b), a > 0 ? 0.5 * dx / a : INFINITY);
-  double       sw_last, res = INFINITY, drift = 0;
+  double       sw_last, res = INFINITY;
   PetscInt     it, calm = 0;
   PetscBool    may_stop;
 
@@ -531,13 +523,14 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
    * saturation test judges alone */
   s->outlet_skip = 1.0 / (c * dx) + 1.5;
   PetscCall(Reinitialise(s));
-  MarkWindow(s, 0);
+  MarkTake(s, &s->reinit, 0);
+  MarkTake(s, &s->window, 0);
   PetscCall(PqsSolverSaturation(s, &sw_last, NULL));
   info->converged = info->stopped = PETSC_FALSE;
   may_stop        = sw_last >= s->sw_stop ? PETSC_TRUE : PETSC_FALSE;
   for (it = 1; it <= s->p.max_it; it++) {
-    const PetscBool check = (PetscBool)(it - s->mark_it == s->p.check_every);
-    double          r     = 0; /* this step's largest free move, over dt a */
+    const PetscBool check = (PetscBool)(it - s->window.it == s->p.check_every);
+    double          moved = 0; /* largest free move since the reinitialisation */
     /* TVD Runge-Kutta 2 (Heun), masked after each stage: forward Euler
      * with second-order ENO is unstable as the grid is refined */
     PqsFillGhosts(&s->g, s->phi);
@@ -552,15 +545,25 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
       const PetscInt k = s->band[q];
       double         v = PetscMax(0.5 * (s->phi[k] + PetscMax(s->phi0[k] + dt * s->rate[q], s->psi[k])), s->psi[k]);
       if (!MayFlip(s, k, v)) v = s->phi[k];
-      if (Free(s, k)) r = PetscMax(r, fabs(v - s->phi[k]) / (dt * a));
+      if (Free(s, k)) moved = PetscMax(moved, MarkMove(&s->reinit, k, v));
       s->rate[q] = v;
     }
     for (PetscInt q = 0; q < s->nband; q++) s->phi[s->band[q]] = s->phi0[s->band[q]] = s->rate[q];
     if (check) {
       double sw;
       PetscCall(PqsSolverSaturation(s, &sw, NULL));
-      res = WindowResidual(s, it, dt * a);
-      MarkWindow(s, it);
+      /* the largest move of the free interface since the last check, over
+       * the move at speed a: beside a solid, where the meniscus of a large
+       * curvature lies within two cells of the grains, the masked stencil
+       * can settle into a cycle of a few steps that moves phi back and
+       * forth by ~4e-4 cell, never to a fixed point (the Fig 8 pack at
+       * C = 10.5 and R/20 did so for 50000 steps with Sw constant to
+       * 1e-7); over the window such a cycle moves nothing */
+      res = 0;
+      for (PetscInt q = 0; q < s->nband; q++)
+        if (Free(s, s->band[q])) res = PetscMax(res, MarkMove(&s->window, s->band[q], s->phi[s->band[q]]));
+      res /= (double)s->p.check_every * dt * a;
+      MarkTake(s, &s->window, it);
       /* converged: the interface is still (residual) and the drained area
        * has stopped changing, twice in a row so that a creeping meniscus
        * passing a Haines point is not taken for a steady one */
@@ -578,13 +581,15 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
     }
     /* reinitialising perturbs a converged state (the curvature is taken
      * from neighbours it changes), so do it only when the free interface
-     * may have moved far enough to leave the band's accurate part; the
-     * sum of each step's largest move bounds how far it went */
-    drift += r * dt * a;
-    if (drift > s->p.reinit_shift * dx) {
+     * has moved far enough to leave the band's accurate part. Summing each
+     * step's largest move instead counted the perturbation's own decay and
+     * any cycle as motion: on the Figure 10 section at C = 2.4 that sum
+     * reached 2 cells every 1000-3000 steps, and each reinitialisation
+     * pushed the NW on (pqs/README.md, "Reinitialisation"). */
+    if (moved > s->p.reinit_shift * dx) {
       PetscCall(Reinitialise(s));
-      MarkWindow(s, it);
-      drift = 0;
+      MarkTake(s, &s->reinit, it);
+      MarkTake(s, &s->window, it);
     } else if (it % 5 == 0) PetscCall(BuildBand(s, PETSC_FALSE));
   }
   info->iterations += PetscMin(it, s->p.max_it);
