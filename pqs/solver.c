@@ -8,9 +8,10 @@
 #define PQS_FAR 1e20 /* "not in the set" for the distance transform */
 
 /* phi on the band at one step, to measure how far the free interface has
- * moved since */
+ * moved since; float holds it to 1e-7 of a cell, far below the moves that
+ * matter (1e-2 of a cell over a window) */
 typedef struct {
-  double   *phi;
+  float    *phi;
   PetscInt *stamp; /* stamp[k] == id: cell k was in the band then */
   PetscInt  id, it;
 } PhiMark;
@@ -429,10 +430,6 @@ static PetscBool MayFlip(PqsSolver s, PetscInt k, double newval)
   return PETSC_FALSE;
 }
 
-/* A cell of the free interface: a sign change to a 4-neighbour, more than
- * 1.5 cells from every solid. Closer in, cells switch between held by the
- * mask and free in a bounded cycle of a fraction of a cell; their drift
- * shows in the saturation test instead. */
 static PetscBool Trapped(PqsSolver s, PetscInt k)
 {
   return (PetscBool)(s->trap_w[k] || s->trap_nw[k]);
@@ -448,6 +445,10 @@ static PetscBool Counts(PqsSolver s, PetscInt i, PetscInt j)
   return PETSC_TRUE;
 }
 
+/* A cell of the free interface: a sign change to a 4-neighbour, more than
+ * 1.5 cells from every solid. Closer in, cells switch between held by the
+ * mask and free in a bounded cycle of a fraction of a cell; their drift
+ * shows in the saturation test instead. */
 static PetscBool Free(PqsSolver s, PetscInt k)
 {
   const PetscInt sy = s->g.nx + 2 * PQS_GHOST;
@@ -467,13 +468,34 @@ static PetscBool Free(PqsSolver s, PetscInt k)
                      (Counts(s, i, j + 1) && n != (p[sy] < 0) && !Trapped(s, k + sy)) || (Counts(s, i, j - 1) && n != (p[-sy] < 0) && !Trapped(s, k - sy)));
 }
 
-static PetscErrorCode Reinitialise(PqsSolver s)
+static void MarkTake(PqsSolver s, PhiMark *m, PetscInt it)
+{
+  m->id++;
+  m->it = it;
+  for (PetscInt q = 0; q < s->nband; q++) {
+    const PetscInt k = s->band[q];
+    m->phi[k]        = (float)s->phi[k];
+    m->stamp[k]      = m->id;
+  }
+}
+
+/* How far cell k's phi, now v, has moved since the mark; a cell that was
+ * not in the band then is far from where the interface was: infinite. */
+static double MarkMove(const PhiMark *m, PetscInt k, double v)
+{
+  return m->stamp[k] == m->id ? fabs(v - m->phi[k]) : INFINITY;
+}
+
+/* Reinitialises phi at pseudo-time step `step` of a relaxation; the motion
+ * since and the steadiness window are measured from here. */
+static PetscErrorCode Reinitialise(PqsSolver s, PetscInt step)
 {
   const PetscInt iters = 2 * s->p.band + 2;
 
   PetscFunctionBeginUser;
-  PetscCall(BuildBand(s, PETSC_TRUE));
+  /* the band's seeds include sign changes against the inlet's ghosts */
   PqsFillGhosts(&s->g, s->phi);
+  PetscCall(BuildBand(s, PETSC_TRUE));
   PetscCall(PetscArraycpy(s->phi0, s->phi, PqsSize(&s->g)));
   for (PetscInt it = 0; it < iters; it++) {
     PqsFillGhosts(&s->g, s->phi);
@@ -488,25 +510,9 @@ static PetscErrorCode Reinitialise(PqsSolver s)
   PetscCall(ApplyMask(s));
   /* the relaxation uses phi0 as its stage buffer: it must match phi */
   PetscCall(PetscArraycpy(s->phi0, s->phi, PqsSize(&s->g)));
+  MarkTake(s, &s->reinit, step);
+  MarkTake(s, &s->window, step);
   PetscFunctionReturn(0);
-}
-
-static void MarkTake(PqsSolver s, PhiMark *m, PetscInt it)
-{
-  m->id++;
-  m->it = it;
-  for (PetscInt q = 0; q < s->nband; q++) {
-    const PetscInt k = s->band[q];
-    m->phi[k]        = s->phi[k];
-    m->stamp[k]      = m->id;
-  }
-}
-
-/* How far cell k's phi, now v, has moved since the mark; a cell that was
- * not in the band then is far from where the interface was: infinite. */
-static double MarkMove(const PhiMark *m, PetscInt k, double v)
-{
-  return m->stamp[k] == m->id ? fabs(v - m->phi[k]) : INFINITY;
 }
 
 PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
@@ -522,15 +528,13 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
    * ghosts reset it every step: within its radius of the face the
    * saturation test judges alone */
   s->outlet_skip = 1.0 / (c * dx) + 1.5;
-  PetscCall(Reinitialise(s));
-  MarkTake(s, &s->reinit, 0);
-  MarkTake(s, &s->window, 0);
+  PetscCall(Reinitialise(s, 0));
   PetscCall(PqsSolverSaturation(s, &sw_last, NULL));
   info->converged = info->stopped = PETSC_FALSE;
   may_stop        = sw_last >= s->sw_stop ? PETSC_TRUE : PETSC_FALSE;
   for (it = 1; it <= s->p.max_it; it++) {
-    const PetscBool check = (PetscBool)(it - s->window.it == s->p.check_every);
-    double          moved = 0; /* largest free move since the reinitialisation */
+    const PetscBool check = (PetscBool)(it % s->p.check_every == 0);
+    double          moved = 0, windowed = 0; /* largest free moves since the reinitialisation, the window's start */
     /* TVD Runge-Kutta 2 (Heun), masked after each stage: forward Euler
      * with second-order ENO is unstable as the grid is refined */
     PqsFillGhosts(&s->g, s->phi);
@@ -545,25 +549,26 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
       const PetscInt k = s->band[q];
       double         v = PetscMax(0.5 * (s->phi[k] + PetscMax(s->phi0[k] + dt * s->rate[q], s->psi[k])), s->psi[k]);
       if (!MayFlip(s, k, v)) v = s->phi[k];
-      if (Free(s, k)) moved = PetscMax(moved, MarkMove(&s->reinit, k, v));
+      if (Free(s, k)) {
+        moved = PetscMax(moved, MarkMove(&s->reinit, k, v));
+        if (check) windowed = PetscMax(windowed, MarkMove(&s->window, k, v));
+      }
       s->rate[q] = v;
     }
     for (PetscInt q = 0; q < s->nband; q++) s->phi[s->band[q]] = s->phi0[s->band[q]] = s->rate[q];
     if (check) {
-      double sw;
+      const PetscInt span = it - s->window.it;
+      double         sw;
       PetscCall(PqsSolverSaturation(s, &sw, NULL));
-      /* the largest move of the free interface since the last check, over
-       * the move at speed a: beside a solid, where the meniscus of a large
-       * curvature lies within two cells of the grains, the masked stencil
-       * can settle into a cycle of a few steps that moves phi back and
-       * forth by ~4e-4 cell, never to a fixed point (the Fig 8 pack at
-       * C = 10.5 and R/20 did so for 50000 steps with Sw constant to
-       * 1e-7); over the window such a cycle moves nothing */
-      res = 0;
-      for (PetscInt q = 0; q < s->nband; q++)
-        if (Free(s, s->band[q])) res = PetscMax(res, MarkMove(&s->window, s->band[q], s->phi[s->band[q]]));
-      res /= (double)s->p.check_every * dt * a;
-      MarkTake(s, &s->window, it);
+      /* the largest move of the free interface over a window of at least
+       * check_every steps, over the move at speed a: beside a solid, where
+       * the meniscus of a large curvature lies within two cells of the
+       * grains, the masked stencil can settle into a cycle of a few steps
+       * that moves phi back and forth by ~4e-4 cell, never to a fixed
+       * point, and the window divides its amplitude by its length. A
+       * window cut short by a reinitialisation is not judged. */
+      res = span >= s->p.check_every ? windowed / ((double)span * dt * a) : INFINITY;
+      if (span >= s->p.check_every) MarkTake(s, &s->window, it);
       /* converged: the interface is still (residual) and the drained area
        * has stopped changing, twice in a row so that a creeping meniscus
        * passing a Haines point is not taken for a steady one */
@@ -581,16 +586,12 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
     }
     /* reinitialising perturbs a converged state (the curvature is taken
      * from neighbours it changes), so do it only when the free interface
-     * has moved far enough to leave the band's accurate part. Summing each
-     * step's largest move instead counted the perturbation's own decay and
-     * any cycle as motion: on the Figure 10 section at C = 2.4 that sum
-     * reached 2 cells every 1000-3000 steps, and each reinitialisation
-     * pushed the NW on (pqs/README.md, "Reinitialisation"). */
-    if (moved > s->p.reinit_shift * dx) {
-      PetscCall(Reinitialise(s));
-      MarkTake(s, &s->reinit, it);
-      MarkTake(s, &s->window, it);
-    } else if (it % 5 == 0) PetscCall(BuildBand(s, PETSC_FALSE));
+     * has moved far enough to leave the band's accurate part: its
+     * displacement, not a sum of per-step moves, in which the decay of a
+     * reinitialisation's perturbation and any cycle count as motion
+     * (pqs/README.md, "Reinitialisation") */
+    if (moved > s->p.reinit_shift * dx) PetscCall(Reinitialise(s, it));
+    else if (it % 5 == 0) PetscCall(BuildBand(s, PETSC_FALSE));
   }
   info->iterations += PetscMin(it, s->p.max_it);
   info->residual = res;

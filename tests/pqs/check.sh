@@ -135,14 +135,21 @@ lattice)
 steady_cycle)
   # the Figure 8 pack at C = 10.5 (below 2/g = 11) and R/20: the menisci
   # fill the 3.6-cell throats and the cells beside the first column's
-  # grains cycle by ~4e-4 cell over three steps without end; the step must
-  # still converge, far below -pqs_max_it (420 steps; until 24 December it
-  # ran all 50000), with nothing past the inlet pores drained
-  "$pqs" -pqs_pack "$1" -pqs_cells_per_radius 20 -pqs_c_start 10.5 -pqs_c_max 10.5 -pqs_max_it 5000 -pqs_out o > out.txt 2> err.txt \
-    || { cat out.txt err.txt; fail "pqs failed"; }
-  grep "^step" out.txt
-  grep -q "NOT CONVERGED" out.txt && fail "the step did not converge"
-  [ "$(tail -1 out.txt)" = "percolation_curvature=none" ] || fail "percolated below 2/g"
+  # grains cycle by ~4e-4 cell over three steps without end. Control: with
+  # a window of one step (the steady-state test of 6e22bc1) the step does
+  # not converge; with the default window of 20 it must, far below the cap
+  # (420 steps), with nothing past the inlet pores drained
+  for every in 1 20; do
+    "$pqs" -pqs_pack "$1" -pqs_cells_per_radius 20 -pqs_c_start 10.5 -pqs_c_max 10.5 -pqs_max_it 2000 -pqs_check_every $every -pqs_out o \
+      > out.txt 2> err.txt || { cat out.txt err.txt; fail "pqs failed"; }
+    echo "window $every: $(grep "^step" out.txt)"
+    if [ $every = 1 ]; then
+      grep -q "NOT CONVERGED" out.txt || fail "control: the cycle is gone, this test no longer tests it"
+    else
+      grep -q "NOT CONVERGED" out.txt && fail "the step did not converge"
+      [ "$(tail -1 out.txt)" = "percolation_curvature=none" ] || fail "percolated below 2/g"
+    fi
+  done
   ;;
 underresolved)
   twodisk 0.08 1 1
