@@ -82,7 +82,7 @@ double PqsInterp(const PqsGrid *g, const double *u, double x, double y);
 
 typedef struct {
   double   ckin;      /* kinematic constant (length); 0: stationary grains */
-  double   tol;       /* steady state: free interface's mean speed over a check window / a */
+  double   tol;       /* steady state: free interface's largest move over a check window / (window dt a) */
   double   sw_tol;    /* steady state: |Sw change| between two checks */
   PetscInt max_it;    /* pseudo-time steps per curvature, then give up */
   PetscInt check_every;

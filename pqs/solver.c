@@ -8,8 +8,9 @@
 #define PQS_FAR 1e20 /* "not in the set" for the distance transform */
 
 /* phi on the band at one step, to measure how far the free interface has
- * moved since; float holds it to 1e-7 of a cell, far below the moves that
- * matter (1e-2 of a cell over a window) */
+ * moved since; float holds it to 1e-7 of a cell, far below the smallest
+ * move the steady-state test tells apart (tol x window x dt a, ~5e-4 of a
+ * cell at R/20) */
 typedef struct {
   float    *phi;
   PetscInt *stamp; /* stamp[k] == id: cell k was in the band then */
@@ -557,8 +558,9 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
     }
     for (PetscInt q = 0; q < s->nband; q++) s->phi[s->band[q]] = s->phi0[s->band[q]] = s->rate[q];
     if (check) {
-      const PetscInt span = it - s->window.it;
-      double         sw;
+      const PetscInt  span   = it - s->window.it;
+      const PetscBool judged = (PetscBool)(span >= s->p.check_every);
+      double          sw;
       PetscCall(PqsSolverSaturation(s, &sw, NULL));
       /* the largest move of the free interface over a window of at least
        * check_every steps, over the move at speed a: beside a solid, where
@@ -566,9 +568,10 @@ PetscErrorCode PqsSolverRelax(PqsSolver s, double c, PqsStepInfo *info)
        * grains, the masked stencil can settle into a cycle of a few steps
        * that moves phi back and forth by ~4e-4 cell, never to a fixed
        * point, and the window divides its amplitude by its length. A
-       * window cut short by a reinitialisation is not judged. */
-      res = span >= s->p.check_every ? windowed / ((double)span * dt * a) : INFINITY;
-      if (span >= s->p.check_every) MarkTake(s, &s->window, it);
+       * window cut short by a reinitialisation would divide it by less,
+       * so it is not judged. */
+      res = !judged ? INFINITY : windowed > 0 ? windowed / ((double)span * dt * a) : 0;
+      if (judged) MarkTake(s, &s->window, it);
       /* converged: the interface is still (residual) and the drained area
        * has stopped changing, twice in a row so that a creeping meniscus
        * passing a Haines point is not taken for a steady one */
@@ -828,7 +831,7 @@ PetscErrorCode PqsSolverStep(PqsSolver s, double c, PetscBool use_guess, PqsStep
       PetscCall(PqsSolverRelax(s, c, &again));
       info->iterations += again.iterations;
       info->residual  = again.residual;
-      info->converged = again.converged;
+      info->converged = (PetscBool)(info->converged && again.converged);
       info->stopped   = again.stopped;
     }
   }

@@ -11,9 +11,9 @@ CKIN=${CKIN:-0.05}  # C_kin: displacement of a half-wetted grain
 PY=${PY:-/usr/bin/python3}  # needs numpy and matplotlib (Debian packages)
 cd "$here"
 [ -f fig10.pack ] || $PY make_pack.py fig10.pack 7
-# the seed's first curvature, 2.48; its snapshots (3.68, 6.08) lie on steps
-# of 0.1 from there, and the coupled result depends on C_kin / DC
-# (../pqs_fig8_9/sweep.sh)
+# the seed's first curvature, 2.48; its snapshot curvatures (3.68, 6.08)
+# lie on steps of 0.1 or 0.2 from there, and the coupled result depends on
+# C_kin / DC (../pqs_fig8_9/sweep.sh)
 DC=${DC:-0.1}
 common="-pqs_pack fig10.pack -pqs_dx $DX -pqs_c_start 2.48 -pqs_c_step $DC -pqs_c_max 12 -pqs_c_tol 2e-3 -pqs_snapshots 2.48,3.68"
 "$pqs" $common -pqs_ckin 0 -pqs_out stationary | tee stationary.log

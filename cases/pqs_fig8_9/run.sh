@@ -2,17 +2,15 @@
 # Figures 8 and 9 of the seed: drainage of a triangular pack of unit disks
 # (gap 2/11, so 2/g = 11) with one disk of the first column offset, with
 # stationary grains and with the kinematic grain rule. Writes
-# stationary/ and coupled/ (pqs.csv, snapshots, log.txt) and fig9.png.
+# stationary/ and coupled/ (pqs.csv, snapshots), their logs and fig9.png.
 # Usage: run.sh [path/to/pqs]   (default: ../../build/pqs/pqs)
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 pqs=${1:-$here/../../build/pqs/pqs}
 CKIN=${CKIN:-0.05}  # C_kin: displacement of a half-wetted grain (radii)
-PY=${PY:-/usr/bin/python3}  # needs matplotlib (Debian python3-matplotlib)
 cd "$here"
-$PY make_pack.py fig8.pack
 # curvature step; every accepted step is one round of grain moves, so the
-# coupled result depends on C_kin / DC (sweep.sh). CPR: options.sh
+# coupled result depends on C_kin / DC (sweep.sh). CPR, PY: options.sh
 DC=${DC:-0.1}
 . ./options.sh
 common="$(fig8_options "$DC") -pqs_snapshots 6.36"

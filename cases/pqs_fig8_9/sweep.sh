@@ -14,7 +14,6 @@ pqs=${1:-$here/../../build/pqs/pqs}
 PAIRS=${PAIRS:-"0.5:0.05 0.5:0.1 0.5:0.2 0.2:0.05 0.2:0.1 0.1:0.025 0.1:0.05 0.1:0.1 0.05:0.025"}
 cd "$here"
 . ./options.sh
-${PY:-/usr/bin/python3} make_pack.py fig8.pack
 mkdir -p sweep
 {
   echo "| dC | C_kin | C_kin/dC | percolation C | Sw last | steps | not converged | wall s |"

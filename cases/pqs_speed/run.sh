@@ -10,6 +10,8 @@ pqs=${1:-$here/../../build/pqs/pqs}
 GRIDS=${GRIDS:-"10 20 40 80"}
 PACKS=${PACKS:-"throat fig8"}
 cd "$here"
+times=$(mktemp)
+trap 'rm -f "$times"' EXIT
 printf 'box -1.2 1.2 -1.5 1.5\n0 -1.15 1\n0 1.15 1\n' > throat.pack
 ${PY:-/usr/bin/python3} ../pqs_fig8_9/make_pack.py fig8.pack
 echo "| pack | R/dx | grid | C_crit | 2/g | error | wall s | peak MB |" > table.md
@@ -20,10 +22,10 @@ for p in $PACKS; do
   fig8) exact=11; range="-pqs_c_start 2 -pqs_c_step 0.5 -pqs_c_max 12" ;;
   esac
   for n in $GRIDS; do
-    /usr/bin/time -f "%e %M" -o time.txt "$pqs" -pqs_pack $p.pack -pqs_cells_per_radius $n $range -pqs_c_tol 1e-3 -pqs_out out_${p}_$n > log_${p}_$n.txt 2>&1 || true
+    /usr/bin/time -f "%e %M" -o "$times" "$pqs" -pqs_pack $p.pack -pqs_cells_per_radius $n $range -pqs_c_tol 1e-3 -pqs_out out_${p}_$n > log_${p}_$n.txt 2>&1 || true
     c=$(tail -1 log_${p}_$n.txt | sed 's/percolation_curvature=//')
     grid=$(sed -n 's/.*grid \([0-9]* x [0-9]*\).*/\1/p' log_${p}_$n.txt)
-    read -r wall kb < time.txt
+    read -r wall kb < "$times"
     awk -v p=$p -v n=$n -v g="$grid" -v c="$c" -v e=$exact -v w=$wall -v kb=$kb 'BEGIN {
       err = (c == "none") ? "-" : sprintf("%+.2f%%", 100 * (c - e) / e);
       printf "| %s | %s | %s | %s | %.4g | %s | %.1f | %.0f |\n", p, n, g, c, e, err, w, kb / 1024 }' >> table.md

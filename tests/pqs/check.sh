@@ -135,10 +135,11 @@ lattice)
 steady_cycle)
   # the Figure 8 pack at C = 10.5 (below 2/g = 11) and R/20: the menisci
   # fill the 3.6-cell throats and the cells beside the first column's
-  # grains cycle by ~4e-4 cell over three steps without end. Control: with
-  # a window of one step (the steady-state test of 6e22bc1) the step does
-  # not converge; with the default window of 20 it must, far below the cap
-  # (420 steps), with nothing past the inlet pores drained
+  # grains cycle by ~4e-4 cell over three steps without end. 6e22bc1, which
+  # judged the one-step speed, ran this command to the cap (and to 50000).
+  # Control: with a window of one step the step does not converge either;
+  # with the default window of 20 it must, within 1000 steps (420 measured),
+  # with Sw above 0.87 (0.878: only the pores at the inlet drained)
   for every in 1 20; do
     "$pqs" -pqs_pack "$1" -pqs_cells_per_radius 20 -pqs_c_start 10.5 -pqs_c_max 10.5 -pqs_max_it 2000 -pqs_check_every $every -pqs_out o \
       > out.txt 2> err.txt || { cat out.txt err.txt; fail "pqs failed"; }
@@ -147,6 +148,7 @@ steady_cycle)
       grep -q "NOT CONVERGED" out.txt || fail "control: the cycle is gone, this test no longer tests it"
     else
       grep -q "NOT CONVERGED" out.txt && fail "the step did not converge"
+      awk '/^step/ { exit !($10 <= 1000 && $6 > 0.87) }' out.txt || fail "more than 1000 steps, or drained past the inlet pores"
       [ "$(tail -1 out.txt)" = "percolation_curvature=none" ] || fail "percolated below 2/g"
     fi
   done
