@@ -4,7 +4,7 @@
 # (a half-wetted grain's displacement per round). Each run starts at the
 # seed's first curvature, 2.36, with run.sh's options (options.sh). Prints
 # a Markdown table, one row per pair, with the displacement per unit
-# curvature C_kin/dC, the percolation curvature, the irreducible Sw at the
+# curvature C_kin/dC, the percolation curvature, Sw at the
 # last step, the steps that hit -pqs_max_it and the wall time, and writes
 # it to sweep.md. Outputs in sweep/.
 # Usage: sweep.sh [path/to/pqs]   PAIRS="dC:C_kin ..." (default below)
