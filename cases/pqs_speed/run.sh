@@ -14,8 +14,10 @@ times=$(mktemp)
 trap 'rm -f "$times"' EXIT
 printf 'box -1.2 1.2 -1.5 1.5\n0 -1.15 1\n0 1.15 1\n' > throat.pack
 ${PY:-/usr/bin/python3} ../pqs_fig8_9/make_pack.py fig8.pack
-echo "| pack | R/dx | grid | C_crit | 2/g | error | wall s | peak MB |" > table.md
-echo "|---|---|---|---|---|---|---|---|" >> table.md
+# pseudo-time steps: the work in the accepted steps, which the machine's
+# load does not change (rejected refinement trials are not counted)
+echo "| pack | R/dx | grid | C_crit | 2/g | error | pseudo-time steps | wall s | peak MB |" > table.md
+echo "|---|---|---|---|---|---|---|---|---|" >> table.md
 for p in $PACKS; do
   case $p in
   throat) exact=6.6666667; range="-pqs_c_start 5 -pqs_c_step 0.5 -pqs_c_max 8" ;;
@@ -26,9 +28,9 @@ for p in $PACKS; do
     c=$(tail -1 log_${p}_$n.txt | sed 's/percolation_curvature=//')
     grid=$(sed -n 's/.*grid \([0-9]* x [0-9]*\).*/\1/p' log_${p}_$n.txt)
     read -r wall kb < "$times"
-    awk -v p=$p -v n=$n -v g="$grid" -v c="$c" -v e=$exact -v w=$wall -v kb=$kb 'BEGIN {
+    awk -F, -v p=$p -v n=$n -v g="$grid" -v c="$c" -v e=$exact -v w=$wall -v kb=$kb 'NR > 1 { it += $4 } END {
       err = (c == "none") ? "-" : sprintf("%+.2f%%", 100 * (c - e) / e);
-      printf "| %s | %s | %s | %s | %.4g | %s | %.1f | %.0f |\n", p, n, g, c, e, err, w, kb / 1024 }' >> table.md
+      printf "| %s | %s | %s | %s | %.4g | %s | %d | %.1f | %.0f |\n", p, n, g, c, e, err, it, w, kb / 1024 }' out_${p}_$n/pqs.csv >> table.md
   done
 done
 cat table.md
