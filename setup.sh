@@ -16,6 +16,9 @@ packages=(
   libgsl-dev libqhull-dev libcmocka-dev libpng-dev libsuitesparse-dev
   libliggghts-dev g++
   python3-numpy python3-matplotlib python3-h5py
+  # GNU time (/usr/bin/time): wall time and peak memory in the pqs benchmark
+  # and sweep scripts; not in a minimal Debian
+  time
   # the BLAS behind PETSc's CHOLMOD factor: the reference BLAS Debian
   # installs by default made its triangular solves and factorisation the
   # bulk of a coupling step; serial, since MPI ranks already share the cores

@@ -8,9 +8,9 @@
 #define PQS_FAR 1e20 /* "not in the set" for the distance transform */
 
 /* phi on the band at one step, to measure how far the free interface has
- * moved since; float holds it to 1e-7 of a cell, far below the smallest
- * move the steady-state test tells apart (tol x window x dt a, ~5e-4 of a
- * cell at R/20) */
+ * moved since; float holds it to ~1e-7 of a cell at the interface, far
+ * below the smallest move the steady-state test tells apart (tol x window
+ * x dt a, ~5e-4 of a cell at R/20) */
 typedef struct {
   float    *phi;
   PetscInt *stamp; /* stamp[k] == id: cell k was in the band then */
