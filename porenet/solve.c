@@ -14,10 +14,34 @@ typedef struct {
   PetscInt col, throat, end; /* end: 0 -> value at (p, q), 1 -> (q, p) */
 } RowEntry;
 
-static int compare_entries(const void *pa, const void *pb)
+/* A row holds a pore's few neighbours (three in a triangle): insertion
+ * sort, where qsort's calls cost more than the sorting. */
+static void sort_row(RowEntry *r, PetscInt m)
 {
-  const RowEntry *a = pa, *b = pb;
-  return (a->col > b->col) - (a->col < b->col);
+  for (PetscInt k = 1; k < m; k++) {
+    const RowEntry e = r[k];
+    PetscInt       j = k;
+    for (; j > 0 && r[j - 1].col > e.col; j--) r[j] = r[j - 1];
+    r[j] = e;
+  }
+}
+
+/* The CSR arrays a matrix was created on, freed with the matrix (a
+ * preconditioner may hold the previous one after the network has moved
+ * on to a new pattern). */
+typedef struct {
+  PetscInt    *i, *j;
+  PetscScalar *a;
+} CsrArrays;
+
+static PetscErrorCode csr_arrays_destroy(void *ctx)
+{
+  CsrArrays *csr = ctx;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscFree3(csr->i, csr->j, csr->a));
+  PetscCall(PetscFree(csr));
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode PnNetworkFreeSolver(PnNetwork net)
@@ -47,6 +71,7 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
 {
   const PetscInt n = net->npore;
   PetscInt      *ia, *ja, *count, nnz = 0;
+  CsrArrays     *csr;
   RowEntry      *ent;
   PetscInt      *start;
 
@@ -89,8 +114,10 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     ent[start[th->p] + count[th->p]++] = (RowEntry){th->q, t, 0};
     ent[start[th->q] + count[th->q]++] = (RowEntry){th->p, t, 1};
   }
-  PetscCall(PetscMalloc1(n + 1, &ia));
-  PetscCall(PetscMalloc1(n + start[n], &ja));
+  PetscCall(PetscNew(&csr));
+  PetscCall(PetscCalloc3(n + 1, &csr->i, n + start[n], &csr->j, n + start[n], &csr->a));
+  ia = csr->i;
+  ja = csr->j;
   if (!net->diag_pos) {
     PetscCall(PetscMalloc1(n, &net->diag_pos));
     PetscCall(PetscMalloc1(n, &net->cluster));
@@ -106,7 +133,7 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     RowEntry *r        = &ent[start[i]];
     PetscInt  m        = start[i + 1] - start[i];
     PetscBool diag_out = PETSC_FALSE;
-    qsort(r, (size_t)m, sizeof(*r), compare_entries);
+    sort_row(r, m);
     for (PetscInt k = 0; k <= m; k++) {
       if (!diag_out && (k == m || r[k].col > i)) {
         net->diag_pos[i] = nnz;
@@ -120,10 +147,18 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     }
     ia[i + 1] = nnz;
   }
-  PetscCall(MatCreate(PETSC_COMM_SELF, &net->A));
-  PetscCall(MatSetSizes(net->A, n, n, n, n));
-  PetscCall(MatSetType(net->A, MATSEQAIJ));
-  PetscCall(MatSeqAIJSetPreallocationCSR(net->A, ia, ja, NULL));
+  /* The matrix is made on these arrays, not a copy: at 2e5 pores, copying
+   * them in through PETSc's preallocation took most of the 35 ms this
+   * pattern cost after every step that flipped a cell. */
+  PetscCall(MatCreateSeqAIJWithArrays(PETSC_COMM_SELF, n, n, ia, ja, csr->a, &net->A));
+  {
+    PetscContainer owner;
+    PetscCall(PetscContainerCreate(PETSC_COMM_SELF, &owner));
+    PetscCall(PetscContainerSetPointer(owner, csr));
+    PetscCall(PetscContainerSetUserDestroy(owner, csr_arrays_destroy));
+    PetscCall(PetscObjectCompose((PetscObject)net->A, "porenet_csr", (PetscObject)owner));
+    PetscCall(PetscContainerDestroy(&owner));
+  }
   PetscCall(MatSetOption(net->A, MAT_NEW_NONZERO_LOCATION_ERR, PETSC_TRUE));
   PetscCall(MatSetOption(net->A, MAT_SYMMETRIC, PETSC_TRUE));
   PetscCall(MatSetOption(net->A, MAT_SPD, PETSC_TRUE));
@@ -133,8 +168,7 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     PetscInt        nr;
     PetscBool       done;
     PetscCall(MatGetRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ai, &aj, &done));
-    PetscCheck(done && nr == n && ai[n] == nnz, PETSC_COMM_SELF, PETSC_ERR_PLIB, "matrix storage differs from the built pattern");
-    for (PetscInt k = 0; k < nnz; k++) PetscCheck(aj[k] == ja[k], PETSC_COMM_SELF, PETSC_ERR_PLIB, "matrix storage differs from the built pattern");
+    PetscCheck(done && nr == n && ai == ia && aj == ja, PETSC_COMM_SELF, PETSC_ERR_PLIB, "matrix storage differs from the built pattern");
     PetscCall(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ai, &aj, &done));
   }
   net->nnz = nnz;
@@ -147,8 +181,6 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     PetscCall(VecDuplicate(net->x, &net->dp_last));
     net->dp_last_dt = 0;
   }
-  PetscCall(PetscFree(ia));
-  PetscCall(PetscFree(ja));
   PetscCall(PetscFree(ent));
   PetscCall(PetscFree(start));
   PetscCall(PetscFree(count));
