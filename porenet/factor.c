@@ -62,17 +62,22 @@ PetscErrorCode PnFactorCreate(PnFactor *f)
   PetscFunctionBeginUser;
   PetscCall(PetscNew(f));
   cholmod_start(&(*f)->cm);
-  /* simplicial LDL' with room in every column, which the update routines
-   * need: at 2e5 pores a simplicial factorisation took as long as a
-   * supernodal one converted (0.33 s), with a quarter less memory, and its
-   * triangular solves were faster (18 against 20 ms) */
-  (*f)->cm.final_asis      = 0;
-  (*f)->cm.final_super     = 0;
-  (*f)->cm.final_ll        = 0;
-  (*f)->cm.final_pack      = 0;
-  (*f)->cm.final_monotonic = 1;
-  (*f)->cm.print           = 0;
-  (*f)->cm.supernodal      = CHOLMOD_SIMPLICIAL;
+  /* The factor ends as simplicial LDL' with room in every column, which
+   * the update routines need; its triangular solves were also faster than
+   * a supernodal factor's (18 against 20 ms at 2e5 pores). It is computed
+   * supernodally (dense blocks, BLAS) once the separators are large, by
+   * CHOLMOD's own measure, flops per entry of L: at 2e6 pores (295) the
+   * supernodal factorisation with its conversion took 5.8-7.5 s against
+   * 13.3-14.9 s simplicial; at 6e5 (172) 1.9-2.1 against 2.0-2.4 s; at
+   * 2e5 (107) 0.35-0.43 against 0.29-0.35 s. */
+  (*f)->cm.final_asis        = 0;
+  (*f)->cm.final_super       = 0;
+  (*f)->cm.final_ll          = 0;
+  (*f)->cm.final_pack        = 0;
+  (*f)->cm.final_monotonic   = 1;
+  (*f)->cm.print             = 0;
+  (*f)->cm.supernodal        = CHOLMOD_AUTO;
+  (*f)->cm.supernodal_switch = 200;
   PetscFunctionReturn(0);
 }
 
