@@ -100,6 +100,7 @@ PetscErrorCode PnNetworkDestroy(PnNetwork *net)
   PetscCall(PnFactorDestroy(&(*net)->factor));
   PetscCall(free_geometry(*net));
   PetscCall(PnNetworkFreeTopology(*net));
+  PetscCall(PetscFree((*net)->suspect));
   PetscCall(PetscFree((*net)->pressure));
   PetscCall(PetscFree((*net)->phase));
   PetscCall(PetscFree2((*net)->fill_volume, (*net)->fill_capillary));

@@ -55,6 +55,11 @@ struct _p_PnNetwork {
   PetscInt *corner_throat_next; /* throat on edge corner k -> k+1 */
   PetscInt  nthroat;
   PnThroat *throat;
+  /* What the last power test found, for the repair that follows it
+   * (topology.c): suspect[0 .. nsuspect_throat) are the throats near a
+   * violation, the next nsuspect_cell entries the inverted cells. */
+  PetscInt *suspect, nsuspect_throat, nsuspect_cell, suspect_cap;
+  PetscBool suspect_valid;
 
   /* geometry, refreshed by every update */
   double *pore_area, *pore_volume, *pore_node; /* area: of the cell; volume: also the hull pores' outer regions; node: 2 per pore */

@@ -94,6 +94,7 @@ PetscErrorCode PnNetworkFreeTopology(PnNetwork net)
   PetscCall(PetscFree(net->corner_throat_next));
   PetscCall(PetscFree(net->throat));
   net->npore = net->ncorner = net->nthroat = 0;
+  net->suspect_valid = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -125,12 +126,6 @@ static double cell_turn(const PnNetwork net, PetscInt p)
   return w / (net->r_mean * net->r_mean);
 }
 
-static double worst_turn(const PnNetwork net)
-{
-  double w = 0;
-  for (PetscInt p = 0; p < net->npore; p++) w = PetscMax(w, cell_turn(net, p));
-  return w;
-}
 
 /* Whether point g lies strictly inside (convex, ccw) cell p. */
 static PetscBool inside_cell(const PnNetwork net, PetscInt p, const PnDisk *g)
@@ -189,18 +184,33 @@ PetscErrorCode PnNetworkPowerTestThroat(PnNetwork net, PetscInt t, double *viola
   PetscFunctionReturn(0);
 }
 
+/* Also records, for PnNetworkRepairByFlips, the throats within half the
+ * tolerance of a violation and the inverted cells: the repair then tests
+ * those, and the cells its flips change, instead of the whole network
+ * again (a pass over every throat and two over every cell, at 2e6 pores
+ * in every step that flips). */
 PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
 {
-  double w;
+  double w = 0;
 
   PetscFunctionBeginUser;
-  /* an inverted or concave corner beyond round-off always needs a repair */
-  w = worst_turn(net) > TURN_ROUNDOFF ? PETSC_MAX_REAL : 0;
+  if (net->suspect_cap < net->nthroat + net->npore) {
+    net->suspect_cap = net->nthroat + net->npore;
+    PetscCall(PetscFree(net->suspect));
+    PetscCall(PetscMalloc1(net->suspect_cap, &net->suspect));
+  }
+  net->nsuspect_throat = net->nsuspect_cell = 0;
   for (PetscInt t = 0; t < net->nthroat; t++) {
     double wt;
     PetscCall(PnNetworkPowerTestThroat(net, t, &wt));
     w = PetscMax(w, wt);
+    if (wt > 0.5 * net->update_tol) net->suspect[net->nsuspect_throat++] = t;
   }
+  for (PetscInt p = 0; p < net->npore; p++)
+    if (cell_turn(net, p) > TURN_ROUNDOFF) net->suspect[net->nsuspect_throat + net->nsuspect_cell++] = p;
+  /* an inverted or concave corner beyond round-off always needs a repair */
+  if (net->nsuspect_cell) w = PETSC_MAX_REAL;
+  net->suspect_valid = PETSC_TRUE;
   *worst = w;
   PetscFunctionReturn(0);
 }
@@ -298,7 +308,14 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscB
   PetscCall(PetscMalloc2(net->nthroat + 1, &list, 5 * net->npore + 5, &next));
   PetscCall(PetscArrayzero(touched, net->npore));
   PetscCall(PetscArrayzero(queued, net->nthroat));
-  for (PetscInt t = 0; t < net->nthroat; t++) list[t] = t;
+  /* The first pass needs only the throats the power test found near a
+   * violation (in the same order): every other one passes, and its
+   * cells change only by flips, whose throats the next pass tests. */
+  if (net->suspect_valid) {
+    nlist = net->nsuspect_throat;
+    PetscCall(PetscArraycpy(list, net->suspect, nlist));
+  } else
+    for (PetscInt t = 0; t < net->nthroat; t++) list[t] = t;
   for (int pass = 0; pass < max_passes; pass++) {
     PetscInt flips = 0, blocked = 0, nnext = 0;
     for (PetscInt i = 0; i < nlist && !blocked; i++) {
@@ -354,14 +371,17 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscB
       /* flips also undo inversions; one left needs the cell dropped (a
        * hull triangle) or a retriangulation. The marks made during the
        * passes only kept those cells out of flips: the cells around them
-       * may have flipped since, so each is judged again on the final ones. */
-      PetscInt cell = -1;
+       * may have flipped since, so each is judged again on the final ones.
+       * Only a cell inverted at the power test can be: a flip makes two
+       * convex cells, and every other cell kept its corners. */
+      PetscInt cell = -1, ncheck = net->suspect_valid ? net->nsuspect_cell : net->npore;
       double   turn = 0;
-      for (PetscInt p = 0; p < net->npore; p++) {
-        double w;
-        drop[p] = inverted_hull_triangle(net, p);
+      for (PetscInt k = 0; k < ncheck; k++) {
+        const PetscInt p = net->suspect_valid ? net->suspect[net->nsuspect_throat + k] : k;
+        double         w = cell_turn(net, p);
+        drop[p]          = w > TURN_ROUNDOFF && inverted_hull_triangle(net, p);
         if (drop[p]) (*ndrop)++;
-        else if ((w = cell_turn(net, p)) > turn) turn = w, cell = p;
+        else if (w > turn) turn = w, cell = p;
       }
       *repaired = turn > TURN_ROUNDOFF || *ndrop ? PETSC_FALSE : PETSC_TRUE;
       if (turn > TURN_ROUNDOFF) {
@@ -389,6 +409,7 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscB
   }
   PetscCall(PetscFree2(touched, queued));
   PetscCall(PetscFree2(list, next));
+  net->suspect_valid = PETSC_FALSE; /* the cells have changed */
   *flipped_pairs = pairs;
   PetscFunctionReturn(0);
 }
