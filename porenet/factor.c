@@ -62,14 +62,19 @@ PetscErrorCode PnFactorCreate(PnFactor *f)
   PetscFunctionBeginUser;
   PetscCall(PetscNew(f));
   cholmod_start(&(*f)->cm);
-  /* The factor ends as simplicial LDL' with room in every column, which
-   * the update routines need; its triangular solves were also faster than
-   * a supernodal factor's (18 against 20 ms at 2e5 pores). It is computed
-   * supernodally (dense blocks, BLAS) once the separators are large, by
-   * CHOLMOD's own measure, flops per entry of L: at 2e6 pores (295) the
-   * supernodal factorisation with its conversion took 5.8-7.5 s against
-   * 13.3-14.9 s simplicial; at 6e5 (172) 1.9-2.1 against 2.0-2.4 s; at
-   * 2e5 (107) 0.35-0.43 against 0.29-0.35 s. */
+  /* The factor ends as simplicial LDL', unpacked, which the update
+   * routines need (a column that outgrows its room is moved by CHOLMOD);
+   * its triangular solves were also faster than a supernodal factor's (18
+   * against 20 ms at 2e5 pores). It is computed supernodally (dense
+   * blocks, BLAS) once the separators are large, by CHOLMOD's own measure,
+   * flops per entry of L: at 2e6 pores (295) the supernodal factorisation
+   * with its conversion took 5.8-7.5 s against 13.3-14.9 s simplicial; at
+   * 6e5 (172) 1.9-2.1 against 2.0-2.4 s; at 2e5 (107) 0.35-0.43 against
+   * 0.29-0.35 s. A converted factor keeps the supernodes' explicit zeros:
+   * dropping them (final_resymbol) changed neither the solves nor the
+   * peak memory at 2e6 pores. A matrix that round-off makes indefinite is
+   * refused by the supernodal factorisation, where a simplicial one went
+   * on with a negative pivot. */
   (*f)->cm.final_asis        = 0;
   (*f)->cm.final_super       = 0;
   (*f)->cm.final_ll          = 0;

@@ -1028,6 +1028,7 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
   info->retriangulated = PETSC_FALSE;
   info->dropped        = 0;
   if (!info->rebuilt) {
+    net->suspect_valid = PETSC_FALSE; /* no repair follows this test */
     PetscCall(PetscFree(net->pore_origin)); /* identity */
     info->pores_kept = net->npore;
     info->pores_new = info->pores_gone = 0;

@@ -163,13 +163,19 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
   PetscCall(MatSetOption(net->A, MAT_SYMMETRIC, PETSC_TRUE));
   PetscCall(MatSetOption(net->A, MAT_SPD, PETSC_TRUE));
   {
-    /* The in-place fill relies on PETSc storing exactly this CSR. */
+    /* The in-place fill relies on PETSc storing exactly this CSR, and
+     * PETSc (a build without debugging) trusts it to be sorted, without
+     * repeats and with its diagonal: checked here, O(nnz). */
     const PetscInt *ai, *aj;
     PetscInt        nr;
     PetscBool       done;
     PetscCall(MatGetRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ai, &aj, &done));
     PetscCheck(done && nr == n && ai == ia && aj == ja, PETSC_COMM_SELF, PETSC_ERR_PLIB, "matrix storage differs from the built pattern");
     PetscCall(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ai, &aj, &done));
+    for (PetscInt i = 0; i < n; i++) {
+      for (PetscInt k = ia[i] + 1; k < ia[i + 1]; k++) PetscCheck(ja[k - 1] < ja[k], PETSC_COMM_SELF, PETSC_ERR_PLIB, "row %" PetscInt_FMT " of the matrix pattern is not sorted", i);
+      PetscCheck(ja[net->diag_pos[i]] == i, PETSC_COMM_SELF, PETSC_ERR_PLIB, "row %" PetscInt_FMT " of the matrix pattern has no diagonal", i);
+    }
   }
   net->nnz = nnz;
   if (!net->x) {

@@ -126,7 +126,6 @@ static double cell_turn(const PnNetwork net, PetscInt p)
   return w / (net->r_mean * net->r_mean);
 }
 
-
 /* Whether point g lies strictly inside (convex, ccw) cell p. */
 static PetscBool inside_cell(const PnNetwork net, PetscInt p, const PnDisk *g)
 {
@@ -185,10 +184,11 @@ PetscErrorCode PnNetworkPowerTestThroat(PnNetwork net, PetscInt t, double *viola
 }
 
 /* Also records, for PnNetworkRepairByFlips, the throats within half the
- * tolerance of a violation and the inverted cells: the repair then tests
- * those, and the cells its flips change, instead of the whole network
- * again (a pass over every throat and two over every cell, at 2e6 pores
- * in every step that flips). */
+ * tolerance of a violation and the inverted cells: its first pass tests
+ * those throats and its final check those cells, instead of the whole
+ * network again (a pass over every throat and two over every cell, at
+ * 2e6 pores in every step that flips). The record serves the repair that
+ * directly follows the test; PnNetworkUpdate drops it otherwise. */
 PetscErrorCode PnNetworkPowerTest(PnNetwork net, double *worst)
 {
   double w = 0;
