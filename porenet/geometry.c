@@ -13,12 +13,14 @@ static double lens_area(double d, double ra, double rb)
   return ra * ra * PetscAcosReal(ca) + rb * rb * PetscAcosReal(cb) - 0.5 * PetscSqrtReal(PetscMax(k, 0.0));
 }
 
-/* Unit vector from grain g along throat t. */
-static void direction_from(const PnNetwork net, PetscInt t, PetscInt g, double *ux, double *uy)
+/* Unit vector from grain g along throat t, and its polar angle. */
+static double direction_from(const PnNetwork net, PetscInt t, PetscInt g, double *ux, double *uy)
 {
-  const double s = net->throat[t].a == g ? 1.0 : -1.0;
-  *ux            = s * net->throat_dir[2 * t];
-  *uy            = s * net->throat_dir[2 * t + 1];
+  const PetscBool from_a = net->throat[t].a == g ? PETSC_TRUE : PETSC_FALSE;
+  const double    s      = from_a ? 1.0 : -1.0;
+  *ux                    = s * net->throat_dir[2 * t];
+  *uy                    = s * net->throat_dir[2 * t + 1];
+  return from_a ? net->throat_angle[t] : net->throat_angle[t] + PETSC_PI;
 }
 
 void PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeometry *g)
@@ -238,6 +240,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     double        ex = b->x - a->x, ey = b->y - a->y, d = PetscSqrtReal(ex * ex + ey * ey);
     net->throat_dir[2 * t]     = ex / d;
     net->throat_dir[2 * t + 1] = ey / d;
+    net->throat_angle[t]       = PetscAtan2Real(ey, ex);
     net->throat_gap[t]         = d - a->r - b->r;
   }
   net->nleak = 0;
@@ -253,9 +256,12 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
       ny += c->y;
       area2 += (c->x - o->x) * (n->y - o->y) - (c->y - o->y) * (n->x - o->x);
       if (m == 3) edge2[(k + 2) % 3] = PetscSqr(n->x - c->x) + PetscSqr(n->y - c->y); /* the edge opposite corner k + 2 */
-      direction_from(net, net->corner_throat_next[s + k], g, &tnx, &tny);
-      direction_from(net, net->corner_throat_next[s + (k + m - 1) % m], g, &tpx, &tpy);
-      theta = PetscAtan2Real(tnx * tpy - tny * tpx, tnx * tpx + tny * tpy);
+      /* the angle from t_next ccw to t_prev, in (-pi, pi]: from the
+       * throats' angles, one arctangent per throat instead of one per corner */
+      theta = direction_from(net, net->corner_throat_next[s + (k + m - 1) % m], g, &tpx, &tpy);
+      theta -= direction_from(net, net->corner_throat_next[s + k], g, &tnx, &tny);
+      if (theta > PETSC_PI) theta -= 2 * PETSC_PI;
+      else if (theta <= -PETSC_PI) theta += 2 * PETSC_PI;
       sectors += 0.5 * c->r * c->r * theta;
       if (theta < 0) wrap_all += PETSC_PI * c->r * c->r;
       if (theta < theta_min) theta_min = theta, wrap_straightest = PETSC_PI * c->r * c->r;

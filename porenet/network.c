@@ -69,7 +69,7 @@ static PetscErrorCode free_geometry(PnNetwork net)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscFree4(net->pore_area, net->pore_volume, net->pore_node, net->pore_swept));
-  PetscCall(PetscFree4(net->throat_gap, net->throat_length, net->throat_cond, net->throat_dir));
+  PetscCall(PetscFree5(net->throat_gap, net->throat_length, net->throat_cond, net->throat_dir, net->throat_angle));
   PetscCall(PetscFree(net->corner_force));
   PetscCall(PetscFree(net->leak));
   net->nleak = net->nleak_max = 0;
@@ -84,8 +84,8 @@ static PetscErrorCode alloc_geometry(PnNetwork net)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc4(net->npore + 1, &net->pore_area, net->npore + 1, &net->pore_volume, 2 * net->npore + 1, &net->pore_node, net->npore + 1, &net->pore_swept));
-  PetscCall(PetscMalloc4(net->nthroat + 1, &net->throat_gap, net->nthroat + 1, &net->throat_length, net->nthroat + 1, &net->throat_cond,
-                         2 * net->nthroat + 1, &net->throat_dir));
+  PetscCall(PetscMalloc5(net->nthroat + 1, &net->throat_gap, net->nthroat + 1, &net->throat_length, net->nthroat + 1, &net->throat_cond,
+                         2 * net->nthroat + 1, &net->throat_dir, net->nthroat + 1, &net->throat_angle));
   PetscCall(PetscMalloc1(2 * net->ncorner + 1, &net->corner_force));
   PetscCall(PetscMalloc3(4 * net->nthroat + 1, &net->exterior_force, net->ngrain + 1, &net->hull_in, 2 * net->nthroat + 1, &net->exterior_area));
   PetscFunctionReturn(0);

@@ -71,6 +71,7 @@ struct _p_PnNetwork {
   double *pore_swept;
   double *throat_gap, *throat_length, *throat_cond;
   double *throat_dir;    /* unit vector a -> b, 2 per throat */
+  double *throat_angle;  /* polar angle of throat_dir */
   double *corner_force;  /* force per unit p h on the corner's grain, 2 per corner */
   double *corner_dswept; /* d(swept area of the cell) / d(the corner grain's centre), 2 per corner (undrained.c) */
   PnLeak  *leak; /* the few corners whose grain reaches past the opposite edge */
