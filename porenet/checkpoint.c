@@ -132,7 +132,7 @@ PetscErrorCode PnNetworkSetUpFromCheckpoint(PnNetwork net, hid_t g)
                measure, PN_SWEPT_MEASURE);
   }
   PetscCall(PnNetworkLinkThroats(net));
-  PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE));
+  PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE, 0, NULL));
   PetscCall(PnNetworkAllocState(net));
 
   n = (size_t)net->npore;

@@ -520,7 +520,7 @@ static PetscErrorCode check_in_box(PnNetwork net, const PnDisk *disks)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode PnNetworkFinishTopology(PnNetwork net, PetscBool keep_pc)
+PetscErrorCode PnNetworkFinishTopology(PnNetwork net, PetscBool keep_pc, PetscInt nflips, const PetscInt *flipped_pairs)
 {
   PetscFunctionBeginUser;
   if (net->pore_area && net->geometry_size[0] == net->npore && net->geometry_size[1] == net->nthroat && net->geometry_size[2] == net->ncorner) {
@@ -536,7 +536,10 @@ PetscErrorCode PnNetworkFinishTopology(PnNetwork net, PetscBool keep_pc)
   PetscCall(PetscLogEventBegin(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
   PetscCall(PnNetworkComputeGeometry(net));
   PetscCall(PetscLogEventEnd(PN_EVENT_GEOMETRY, 0, 0, 0, 0));
-  PetscCall(PnNetworkBuildMatrixPattern(net, keep_pc));
+  /* the pattern follows the cells: part of the update's cost */
+  PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
+  PetscCall(PnNetworkBuildMatrixPattern(net, keep_pc, nflips, flipped_pairs));
+  PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
@@ -553,7 +556,7 @@ static PetscErrorCode build_topology(PnNetwork net)
   PetscCall(peel_hull(net, &removed));
   if (removed) PetscCall(PnNetworkBuildThroats(net));
   PetscCall(PetscLogEventEnd(PN_EVENT_TRIANGULATE, 0, 0, 0, 0));
-  PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE));
+  PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE, 0, NULL));
   PetscFunctionReturn(0);
 }
 
@@ -993,7 +996,7 @@ static PetscErrorCode drop_cells(PnNetwork net, PetscBool *drop, const PetscInt 
   PetscCall(PetscLogEventBegin(PN_EVENT_UPDATE, 0, 0, 0, 0));
   PetscCall(PnNetworkBuildThroats(net));
   PetscCall(PetscLogEventEnd(PN_EVENT_UPDATE, 0, 0, 0, 0));
-  PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE));
+  PetscCall(PnNetworkFinishTopology(net, PETSC_FALSE, 0, NULL));
   PetscCall(carry_state(net, old_npore, old_ptr, old_grain, net->pressure, net->volume_prev, info));
   if (flip_origin) {
     info->pores_new = 0;
@@ -1051,7 +1054,7 @@ PetscErrorCode PnNetworkUpdate(PnNetwork net, const PnDisk *disks, PnUpdateInfo 
     info->dropped        = ndrop;
     PetscCall(PetscInfo(NULL, "%" PetscInt_FMT " flips%s\n", info->flips, repaired ? "" : ndrop ? ", then inverted hull cells dropped" : ", then retriangulated"));
     if (repaired) {
-      PetscCall(PnNetworkFinishTopology(net, PETSC_TRUE));
+      PetscCall(PnNetworkFinishTopology(net, PETSC_TRUE, info->flips, pairs));
       PetscCall(carry_state_flips(net, info->flips, pairs, info));
     } else if (ndrop) PetscCall(drop_cells(net, drop, pairs, info, old_ptr, old_grain));
     else {

@@ -185,7 +185,7 @@ PetscErrorCode PnNetworkRepairByFlips(PnNetwork net, PetscBool *repaired, PetscB
  * geometry and matrix pattern of the present cells; per-pore state of a
  * new network (all brine at 0). */
 PetscErrorCode PnNetworkSetUpInputs(PnNetwork net);
-PetscErrorCode PnNetworkFinishTopology(PnNetwork net, PetscBool keep_pc);
+PetscErrorCode PnNetworkFinishTopology(PnNetwork net, PetscBool keep_pc, PetscInt nflips, const PetscInt *flipped_pairs);
 PetscErrorCode PnNetworkAllocState(PnNetwork net);
 /* The undrained split's arrays for the present pores, once per geometry. */
 PetscErrorCode PnNetworkAllocSplit(PnNetwork net);
@@ -194,7 +194,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net);
 PetscErrorCode PnNetworkRefreshConductances(PnNetwork net);
 void           PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeometry *g);
 /* solve.c */
-PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc);
+PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc, PetscInt nflips, const PetscInt *flipped_pairs);
 /* Marks the brine pores no open throat reaches whose swept volume is not
  * positive (pocket[i] = 1), which keep their pressure and brine; returns
  * their number. */

@@ -61,19 +61,98 @@ PetscErrorCode PnNetworkFreeSolver(PnNetwork net)
   PetscFunctionReturn(0);
 }
 
+/* Row i of the pattern from the throats of its cell (every throat of a
+ * pore is an edge of its cell), written at ja[0..): the columns sorted,
+ * the diagonal among them, two throats between the same pores sharing
+ * one entry; the diagonal's and the throats' positions recorded from
+ * base. r holds the cell's corners. Returns the row's length. */
+static PetscInt fill_row(PnNetwork net, PetscInt i, RowEntry *r, PetscInt base, PetscInt *ja)
+{
+  const PetscInt s = net->cell_ptr[i], m = net->cell_ptr[i + 1] - s;
+  PetscInt       nr = 0, len = 0;
+  PetscBool      diag_out = PETSC_FALSE;
+  for (PetscInt k = 0; k < m; k++) {
+    const PetscInt  t  = net->corner_throat_next[s + k];
+    const PnThroat *th = &net->throat[t];
+    if (th->q >= 0) r[nr++] = th->p == i ? (RowEntry){th->q, t, 0} : (RowEntry){th->p, t, 1};
+  }
+  sort_row(r, nr);
+  for (PetscInt k = 0; k <= nr; k++) {
+    if (!diag_out && (k == nr || r[k].col > i)) {
+      net->diag_pos[i] = base + len;
+      ja[len++]        = i;
+      diag_out         = PETSC_TRUE;
+    }
+    if (k == nr) break;
+    if (!(k > 0 && r[k].col == r[k - 1].col)) ja[len++] = r[k].col;
+    net->throat_pos[2 * r[k].throat + r[k].end] = base + len - 1;
+  }
+  return len;
+}
+
+static PetscInt max_cell_size(const PnNetwork net)
+{
+  PetscInt m = 0;
+  for (PetscInt i = 0; i < net->npore; i++) m = PetscMax(m, net->cell_ptr[i + 1] - net->cell_ptr[i]);
+  return m;
+}
+
+/* Flips keep every pore's number and, away from the hull, its number of
+ * neighbours: only the rows of the flipped pores and of their neighbours
+ * change, and they are written again where they are (O(1) a flip, where
+ * building the pattern costs 12 ms at 2e5 pores). The matrix object stays,
+ * so this serves only where no PETSc preconditioner holds the pattern
+ * (the followed factor reads it again every step). Returns false, having
+ * changed nothing the full build does not set, if a row's length changed. */
+static PetscErrorCode patch_pattern(PnNetwork net, PetscInt nflips, const PetscInt *pairs, PetscBool *patched)
+{
+  const PetscInt *ia, *ja_const;
+  PetscInt       *ja, nr, mmax = max_cell_size(net);
+  PetscBool       done;
+  RowEntry       *r;
+  PetscInt       *row;
+
+  PetscFunctionBeginUser;
+  *patched = PETSC_FALSE;
+  PetscCall(MatGetRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ia, &ja_const, &done));
+  PetscCheck(done && nr == net->npore, PETSC_COMM_SELF, PETSC_ERR_PLIB, "matrix storage differs from the built pattern");
+  ja = (PetscInt *)ja_const; /* the arrays are ours (MatCreateSeqAIJWithArrays) */
+  PetscCall(PetscMalloc2(mmax + 1, &r, mmax + 1, &row));
+  *patched = PETSC_TRUE;
+  for (PetscInt k = 0; k < 2 * nflips && *patched; k++) {
+    const PetscInt p = pairs[k], s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
+    for (PetscInt c = -1; c < m && *patched; c++) {
+      /* the pore itself, then its neighbours across its throats */
+      PetscInt i = p, len;
+      if (c >= 0) {
+        const PnThroat *th = &net->throat[net->corner_throat_next[s + c]];
+        i                  = th->p == p ? th->q : th->p;
+        if (i < 0) continue;
+      }
+      len = fill_row(net, i, r, ia[i], row);
+      if (len != ia[i + 1] - ia[i]) *patched = PETSC_FALSE;
+      else PetscCall(PetscArraycpy(&ja[ia[i]], row, len));
+    }
+  }
+  PetscCall(PetscFree2(r, row));
+  PetscCall(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ia, &ja_const, &done));
+  PetscFunctionReturn(0);
+}
+
 /* The pattern holds every interior throat, open or not: a closed throat
  * contributes an exact zero, so gating never changes the pattern and the
  * values can be refilled in place every step.
  * keep_pc: the pores are the same (flips renumber nothing), so the current
  * preconditioner, built from the previous matrix, stays a good one for the
- * new pattern until its age or the iteration count says otherwise. */
-PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
+ * new pattern until its age or the iteration count says otherwise. pairs
+ * (2 per flip, nflips of them), if given, name the pores of the flips that
+ * are all that changed the cells since the last pattern. */
+PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc, PetscInt nflips, const PetscInt *pairs)
 {
   const PetscInt n = net->npore;
-  PetscInt      *ia, *ja, *count, nnz = 0;
+  PetscInt      *ia, *ja, nnz = 0, ninterior = 0;
   CsrArrays     *csr;
-  RowEntry      *ent;
-  PetscInt      *start;
+  RowEntry      *r;
 
   PetscFunctionBeginUser;
   if (!keep_pc && net->factor) PetscCall(PnFactorForgetOrdering(net->factor)); /* renumbered pores */
@@ -82,6 +161,11 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     PetscInt m;
     PetscCall(MatGetSize(net->P, &m, NULL));
     if (m != n) keep_pc = PETSC_FALSE;
+  }
+  if (keep_pc && pairs && net->factor && net->A && net->throat_pos_size == 2 * net->nthroat) {
+    PetscBool patched;
+    PetscCall(patch_pattern(net, nflips, pairs, &patched));
+    if (patched) PetscFunctionReturn(0);
   }
   if (keep_pc) {
     /* The same pores: the preconditioner, the vectors, the pressure
@@ -97,25 +181,9 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     PetscCall(KSPReset(net->ksp));
     PetscCall(KSPSetFromOptions(net->ksp));
   }
-  PetscCall(PetscCalloc1(n + 1, &count));
-  for (PetscInt t = 0; t < net->nthroat; t++)
-    if (net->throat[t].q >= 0) {
-      count[net->throat[t].p]++;
-      count[net->throat[t].q]++;
-    }
-  PetscCall(PetscMalloc1(n + 1, &start));
-  start[0] = 0;
-  for (PetscInt i = 0; i < n; i++) start[i + 1] = start[i] + count[i];
-  PetscCall(PetscMalloc1(PetscMax(start[n], 1), &ent));
-  PetscCall(PetscArrayzero(count, n + 1));
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnThroat *th = &net->throat[t];
-    if (th->q < 0) continue;
-    ent[start[th->p] + count[th->p]++] = (RowEntry){th->q, t, 0};
-    ent[start[th->q] + count[th->q]++] = (RowEntry){th->p, t, 1};
-  }
+  for (PetscInt t = 0; t < net->nthroat; t++) ninterior += net->throat[t].q >= 0;
   PetscCall(PetscNew(&csr));
-  PetscCall(PetscCalloc3(n + 1, &csr->i, n + start[n], &csr->j, n + start[n], &csr->a));
+  PetscCall(PetscCalloc3(n + 1, &csr->i, n + 2 * ninterior, &csr->j, n + 2 * ninterior, &csr->a));
   ia = csr->i;
   ja = csr->j;
   if (!net->diag_pos) {
@@ -128,25 +196,13 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     net->throat_pos_size = 2 * net->nthroat;
   }
   for (PetscInt t = 0; t < 2 * net->nthroat; t++) net->throat_pos[t] = -1;
+  PetscCall(PetscMalloc1(max_cell_size(net) + 1, &r));
   ia[0] = 0;
   for (PetscInt i = 0; i < n; i++) {
-    RowEntry *r        = &ent[start[i]];
-    PetscInt  m        = start[i + 1] - start[i];
-    PetscBool diag_out = PETSC_FALSE;
-    sort_row(r, m);
-    for (PetscInt k = 0; k <= m; k++) {
-      if (!diag_out && (k == m || r[k].col > i)) {
-        net->diag_pos[i] = nnz;
-        ja[nnz++]        = i;
-        diag_out         = PETSC_TRUE;
-      }
-      if (k == m) break;
-      /* two throats between the same pair of pores share one entry */
-      if (!(k > 0 && r[k].col == r[k - 1].col)) ja[nnz++] = r[k].col;
-      net->throat_pos[2 * r[k].throat + r[k].end] = nnz - 1;
-    }
+    nnz += fill_row(net, i, r, nnz, &ja[nnz]);
     ia[i + 1] = nnz;
   }
+  PetscCall(PetscFree(r));
   /* The matrix is made on these arrays, not a copy: at 2e5 pores, copying
    * them in through PETSc's preallocation took most of the 35 ms this
    * pattern cost after every step that flipped a cell. */
@@ -187,9 +243,6 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc)
     PetscCall(VecDuplicate(net->x, &net->dp_last));
     net->dp_last_dt = 0;
   }
-  PetscCall(PetscFree(ent));
-  PetscCall(PetscFree(start));
-  PetscCall(PetscFree(count));
   if (!keep_pc) net->pc_age = PN_PC_STALE;
   PetscFunctionReturn(0);
 }

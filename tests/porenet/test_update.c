@@ -336,7 +336,7 @@ static void flips_repair_moderate_motion(void **state)
     qsort(built, (size_t)nt, sizeof(*built), compare_throats);
     for (PetscInt t = 0; t < nt; t++) assert_memory_equal(&patched[t], &built[t], sizeof(PnThroat));
     OK(PetscFree3(patched, built, link));
-    OK(PnNetworkFinishTopology(net, PETSC_TRUE)); /* geometry for the rebuilt throats */
+    OK(PnNetworkFinishTopology(net, PETSC_TRUE, 0, NULL)); /* geometry for the rebuilt throats */
   }
   /* the preconditioner of the matrix before the flips serves the new one,
    * and the answer still meets the solver tolerance on the new system */
@@ -485,6 +485,59 @@ static void followed_factor_within_tolerance(void **state)
   OK(PnPackFree(&pack));
 }
 
+/* With the followed factor, flips patch the rows of the matrix pattern
+ * they change in place: the pattern, the diagonal's and every throat's
+ * position are those a build from scratch gives. */
+static void patched_pattern_is_built_pattern(void **state)
+{
+  PnPack          pack;
+  PnNetwork       net;
+  PnDisk         *moved;
+  PnUpdateInfo    info;
+  Mat             A_patched;
+  PetscInt        n, *ia, *ja, *diag, *tpos, patched_steps = 0;
+  const PetscInt *bi, *bj;
+  PetscBool       done;
+  (void)state;
+  OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 29, 0.02, &pack));
+  OK(PetscMalloc1(pack.n, &moved));
+  OK(PetscOptionsSetValue(NULL, "-porenet_factor_updates", "1"));
+  net = flipping_network(&pack);
+  OK(PetscOptionsClearValue(NULL, "-porenet_factor_updates"));
+  for (PetscInt s = 1; s <= 4; s++) {
+    const PetscInt *pi, *pj;
+    jitter(&pack, 1.5e-6 * (PetscReal)s, 40 + (unsigned long)s, moved);
+    A_patched = net->A;
+    OK(PnNetworkUpdate(net, moved, &info));
+    assert_true(info.rebuilt && info.flips > 0 && !info.retriangulated && !info.dropped);
+    if (net->A != A_patched) continue; /* a row changed its length: built */
+    patched_steps++;
+    n = net->npore;
+    OK(MatGetRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &n, &pi, &pj, &done));
+    OK(PetscMalloc4(n + 1, &ia, pi[n], &ja, n, &diag, 2 * net->nthroat, &tpos));
+    OK(PetscArraycpy(ia, pi, n + 1));
+    OK(PetscArraycpy(ja, pj, pi[n]));
+    OK(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &n, &pi, &pj, &done));
+    OK(PetscArraycpy(diag, net->diag_pos, n));
+    OK(PetscArraycpy(tpos, net->throat_pos, 2 * net->nthroat));
+    OK(PnNetworkBuildMatrixPattern(net, PETSC_TRUE, 0, NULL));
+    OK(MatGetRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &n, &bi, &bj, &done));
+    assert_memory_equal(ia, bi, sizeof(PetscInt) * (size_t)(n + 1));
+    assert_memory_equal(ja, bj, sizeof(PetscInt) * (size_t)ia[n]);
+    OK(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &n, &bi, &bj, &done));
+    assert_memory_equal(diag, net->diag_pos, sizeof(PetscInt) * (size_t)n);
+    assert_memory_equal(tpos, net->throat_pos, sizeof(PetscInt) * (size_t)(2 * net->nthroat));
+    OK(PetscFree4(ia, ja, diag, tpos));
+    OK(PnNetworkSolveTransient(net, 1e-6));
+    assert_meets_solver_tolerance(net, "patched pattern");
+  }
+  print_message("patched pattern: %d of 4 flipping steps patched in place\n", (int)patched_steps);
+  assert_true(patched_steps > 0);
+  OK(PnNetworkDestroy(&net));
+  OK(PetscFree(moved));
+  OK(PnPackFree(&pack));
+}
+
 /* Two brine pores flipped with each other pool their pressure as a mean
  * weighted by their previous volumes, of which a pore closed by overlaps
  * has none: its swept volume below zero counts as nothing, and the mean
@@ -517,7 +570,7 @@ int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {cmocka_unit_test(keeps_identities), cmocka_unit_test(flips_repair_moderate_motion),
                                      cmocka_unit_test(preconditioner_reuse_within_tolerance), cmocka_unit_test(extrapolated_guess_saves_iterations),
-                                     cmocka_unit_test(factor_follows_the_matrix), cmocka_unit_test(followed_factor_within_tolerance),
+                                     cmocka_unit_test(factor_follows_the_matrix), cmocka_unit_test(followed_factor_within_tolerance), cmocka_unit_test(patched_pattern_is_built_pattern),
                                      cmocka_unit_test(flip_pressure_mean)};
   return RUN(tests);
 }
