@@ -6,7 +6,7 @@
 
 const char *const PnSideNames[] = {"xmin", "xmax", "ymin", "ymax"};
 
-PetscLogEvent PN_EVENT_TRIANGULATE, PN_EVENT_UPDATE, PN_EVENT_GEOMETRY, PN_EVENT_ASSEMBLE, PN_EVENT_SOLVE, PN_EVENT_FORCES;
+PetscLogEvent PN_EVENT_TRIANGULATE, PN_EVENT_UPDATE, PN_EVENT_GEOMETRY, PN_EVENT_ASSEMBLE, PN_EVENT_SOLVE, PN_EVENT_FORCES, PN_EVENT_FACTOR_BUILD, PN_EVENT_FACTOR_FOLLOW;
 
 static PetscErrorCode register_events(void)
 {
@@ -22,6 +22,8 @@ static PetscErrorCode register_events(void)
   PetscCall(PetscLogEventRegister("PnAssemble", id, &PN_EVENT_ASSEMBLE));
   PetscCall(PetscLogEventRegister("PnSolve", id, &PN_EVENT_SOLVE));
   PetscCall(PetscLogEventRegister("PnForces", id, &PN_EVENT_FORCES));
+  PetscCall(PetscLogEventRegister("PnFactorBuild", id, &PN_EVENT_FACTOR_BUILD));
+  PetscCall(PetscLogEventRegister("PnFactorFollow", id, &PN_EVENT_FACTOR_FOLLOW));
   done = PETSC_TRUE;
   PetscFunctionReturn(0);
 }

@@ -119,7 +119,7 @@ struct _p_PnNetwork {
   PetscInt *diag_pos, *throat_pos; /* throat_pos: 2 per throat */
   PetscInt  throat_pos_size;
   PetscInt  pc_reuse_max, pc_age, pc_iterations_ref; /* pc_reuse_max: -porenet_pc_reuse, PETSC_DECIDE by default */
-  PetscLogDouble pc_setup_flops, pc_solve_flops, pc_excess_flops; /* the reuse rule's costs (solve.c) */
+  PetscLogDouble pc_setup_flops, pc_cycle_flops; /* the reuse rule's costs (solve.c) */
   PnFactor  factor;        /* -porenet_factor_updates: CG's preconditioner, followed by rank updates (factor.c) */
   double    factor_tol;    /* -porenet_factor_update_tol */
   PetscInt  factor_changes; /* terms the last solve brought into the factor */
@@ -170,6 +170,8 @@ static inline double PnFlowConductance(const PnNetwork net, PetscInt t)
 
 /* PETSc log events, one per stage (registered in network.c). */
 extern PetscLogEvent PN_EVENT_TRIANGULATE, PN_EVENT_UPDATE, PN_EVENT_GEOMETRY, PN_EVENT_ASSEMBLE, PN_EVENT_SOLVE, PN_EVENT_FORCES;
+/* within PnSolve: the followed factor's factorisations and updates */
+extern PetscLogEvent PN_EVENT_FACTOR_BUILD, PN_EVENT_FACTOR_FOLLOW;
 
 /* triangulate.c: regular triangulation cells of the grains (ccw lists). */
 PetscErrorCode PnTriangulate(PetscInt n, const PnDisk *d, PetscInt *npore, PetscInt **cell_ptr, PetscInt **cell_grain);

@@ -486,14 +486,18 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     PetscCall(PetscGetFlops(&flops_setup));
     PetscCall(KSPSetUp(net->ksp)); /* a fresh preconditioner is built here */
     if (net->factor && fresh) {
+      PetscCall(PetscLogEventBegin(PN_EVENT_FACTOR_BUILD, 0, 0, 0, 0));
       PetscCall(PnFactorBuild(net->factor, net->A, net->matrix_scale));
+      PetscCall(PetscLogEventEnd(PN_EVENT_FACTOR_BUILD, 0, 0, 0, 0));
       net->factor_changes = 0;
     }
     PetscCall(PetscGetFlops(&flops_solve));
     flops_setup = flops_solve - flops_setup;
     if (net->factor && !fresh) {
       /* the factor's updates are part of what reusing it costs */
+      PetscCall(PetscLogEventBegin(PN_EVENT_FACTOR_FOLLOW, 0, 0, 0, 0));
       PetscCall(PnFactorFollow(net->factor, net->A, net->matrix_scale, net->factor_tol, &net->factor_changes));
+      PetscCall(PetscLogEventEnd(PN_EVENT_FACTOR_FOLLOW, 0, 0, 0, 0));
       if (net->factor_changes < 0) {
         fresh = PETSC_TRUE;
         continue;
@@ -546,25 +550,31 @@ static PetscErrorCode solve(PnNetwork net, double dt)
              net->npore, KSPConvergedReasons[reason], its, (double)net->last_rnorm);
   net->last_iterations = its;
   /* When reuse stops paying. A preconditioner whose set-up PETSc counts
-   * in flops (a factorisation) is rebuilt once the solves since it was
-   * built have cost more than their first did, in all, by its set-up's
-   * flops: at most twice the cost of the best schedule (the ski-rental
-   * rule), with no clock, so a run repeats exactly (a 2e5-pore CHOLMOD
-   * factor counts the flops of 43 triangular solves). One that is not
-   * counted (hypre's) is rebuilt when the iterations
-   * exceed twice their first count plus four. */
+   * in flops (a factorisation) is rebuilt once a solve has cost more than
+   * the average step of its cycle so far, set-up included: the average
+   * falls while the solves cost less than it and, once they cost more
+   * (they grow as the matrix moves from the factor), it only rises. That
+   * is the cycle of least cost per step, judged on the last solve, with
+   * no clock, so a run repeats exactly (a followed 2e5-pore factor counts
+   * the flops of 26 of its triangular solves). A factor one step stale
+   * already costs CG two iterations more than a fresh one, and as many for
+   * many steps after: rebuilt once the solves had cost their first's flops
+   * plus the factor's (the ski-rental rule), it was rebuilt every 12 steps
+   * of jittered grains, where this rule keeps it through 210, and every
+   * 12 to 14 steps of drifting ones, now 15 to 20 (1e5 disks). One that is
+   * not counted (hypre's) is rebuilt when the iterations exceed twice
+   * their first count plus four. */
   if (fresh) {
     net->pc_age            = 0;
     net->pc_dt             = dt;
     net->pc_iterations_ref = its;
     net->pc_setup_flops    = flops_setup;
-    net->pc_solve_flops    = flops_solve;
-    net->pc_excess_flops   = 0;
+    net->pc_cycle_flops    = flops_setup + flops_solve;
   } else if (net->pc_setup_flops > 0) {
-    net->pc_excess_flops += PetscMax(flops_solve - net->pc_solve_flops, 0);
-    if (net->pc_excess_flops > net->pc_setup_flops) {
-      PetscCall(PetscInfo(NULL, "preconditioner rebuilt after %" PetscInt_FMT " solves: they cost %g flops more than their first, its set-up %g\n", net->pc_age + 1,
-                          net->pc_excess_flops, net->pc_setup_flops));
+    net->pc_cycle_flops += flops_solve;
+    if (flops_solve * (net->pc_age + 1) > net->pc_cycle_flops) {
+      PetscCall(PetscInfo(NULL, "preconditioner rebuilt after %" PetscInt_FMT " solves: the last cost %g flops, more than their average %g with the set-up's %g\n", net->pc_age + 1, flops_solve,
+                          net->pc_cycle_flops / (net->pc_age + 1), net->pc_setup_flops));
       net->pc_age = PN_PC_STALE;
     }
   } else if (its > 2 * net->pc_iterations_ref + 4) net->pc_age = PN_PC_STALE;
