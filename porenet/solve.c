@@ -130,8 +130,10 @@ static PetscErrorCode patch_pattern(PnNetwork net, PetscInt nflips, const PetscI
         if (i < 0) continue;
       }
       len = fill_row(net, i, r, ia[i], row);
-      if (len != ia[i + 1] - ia[i]) *patched = PETSC_FALSE;
-      else PetscCall(PetscArraycpy(&ja[ia[i]], row, len));
+      if (len != ia[i + 1] - ia[i]) {
+        *patched = PETSC_FALSE;
+        PetscCall(PetscInfo(NULL, "pore %" PetscInt_FMT " has %" PetscInt_FMT " neighbours after the flips, %" PetscInt_FMT " before: the pattern is built again\n", i, len - 1, ia[i + 1] - ia[i] - 1));
+      } else PetscCall(PetscArraycpy(&ja[ia[i]], row, len));
     }
   }
   PetscCall(PetscFree2(r, row));
@@ -156,16 +158,17 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc, Pet
 
   PetscFunctionBeginUser;
   if (!keep_pc && net->factor) PetscCall(PnFactorForgetOrdering(net->factor)); /* renumbered pores */
+  if (keep_pc && pairs && net->factor && net->A && net->throat_pos_size == 2 * net->nthroat) {
+    /* whether the factor is stale or not: it is built from the matrix */
+    PetscBool patched;
+    PetscCall(patch_pattern(net, nflips, pairs, &patched));
+    if (patched) PetscFunctionReturn(0);
+  }
   keep_pc = keep_pc && net->P && net->pc_age < PnPreconditionerReuseLimit(net) ? PETSC_TRUE : PETSC_FALSE;
   if (keep_pc) {
     PetscInt m;
     PetscCall(MatGetSize(net->P, &m, NULL));
     if (m != n) keep_pc = PETSC_FALSE;
-  }
-  if (keep_pc && pairs && net->factor && net->A && net->throat_pos_size == 2 * net->nthroat) {
-    PetscBool patched;
-    PetscCall(patch_pattern(net, nflips, pairs, &patched));
-    if (patched) PetscFunctionReturn(0);
   }
   if (keep_pc) {
     /* The same pores: the preconditioner, the vectors, the pressure

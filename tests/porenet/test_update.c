@@ -510,6 +510,7 @@ static void patched_pattern_is_built_pattern(void **state)
     A_patched = net->A;
     OK(PnNetworkUpdate(net, moved, &info));
     assert_true(info.rebuilt && info.flips > 0 && !info.retriangulated && !info.dropped);
+    print_message("step %d: %d flips, pattern %s\n", (int)s, (int)info.flips, net->A == A_patched ? "patched in place" : "built");
     if (net->A != A_patched) continue; /* a row changed its length: built */
     patched_steps++;
     n = net->npore;
