@@ -36,6 +36,7 @@ struct _p_PnFactor {
   int            *pinv;   /* pore -> row of the permuted factor */
   int            *perm;   /* the ordering kept for the next factorisation */
   double          lnz_ordered; /* nnz(L) when that ordering was computed */
+  double          lnz;         /* nnz(L) now: updates add fill to the analysis's */
   PetscInt       *mi, *mj; /* M's strict upper couplings, CSR */
   double         *mc, *ms; /* c_ij and s_i of M */
   PetscInt        mcap;    /* allocated length of mj, mc */
@@ -48,6 +49,15 @@ struct _p_PnFactor {
   int    *cp, *ci;
   double *cx;
 };
+
+/* The entries a triangular solve reads, which the reuse rule is charged
+ * for: CHOLMOD's count stays the analysis's while updates add fill. */
+static void count_entries(PnFactor f)
+{
+  const int *nz = (const int *)f->L->nz;
+  f->lnz        = 0;
+  for (size_t j = 0; j < f->L->n; j++) f->lnz += nz[j];
+}
 
 static PetscErrorCode check_cholmod(PnFactor f, const char *what)
 {
@@ -195,6 +205,7 @@ PetscErrorCode PnFactorBuild(PnFactor f, Mat A, double scale)
   cholmod_factorize(&S, f->L, &f->cm);
   PetscCall(check_cholmod(f, "factorisation"));
   PetscCall(PetscLogFlops(f->cm.fl));
+  count_entries(f);
   if (!f->perm) PetscCall(PetscMalloc1(n, &f->perm));
   PetscCall(PetscArraycpy(f->perm, (int *)f->L->Perm, n));
   /* M: the couplings and row sums just factored */
@@ -397,6 +408,7 @@ PetscErrorCode PnFactorFollow(PnFactor f, Mat A, double scale, double tol, Petsc
     }
   }
   if (count > 0) {
+    count_entries(f);
     for (PetscInt c = 0; c < count; c++) {
       if (f->ch_j[c] < 0) f->ms[f->ch_pos[c]] += f->ch_delta[c];
       else if (f->ch_pos[c] >= 0) f->mc[f->ch_pos[c]] += f->ch_delta[c];
@@ -426,7 +438,7 @@ PetscErrorCode PnFactorSolve(PnFactor f, double scale, Vec x, Vec y)
   cholmod_solve2(CHOLMOD_A, f->L, &B, NULL, &f->X, NULL, &f->Y, &f->E, &f->cm);
   PetscCall(VecRestoreArrayRead(x, &xa));
   PetscCall(check_cholmod(f, "solve"));
-  PetscCall(PetscLogFlops(4 * f->cm.lnz + 2.0 * f->n));
+  PetscCall(PetscLogFlops(4 * f->lnz + 2.0 * f->n));
   PetscCall(VecGetArray(y, &ya));
   {
     /* the present A is M times f->scale / scale */

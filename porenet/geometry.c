@@ -13,7 +13,8 @@ static double lens_area(double d, double ra, double rb)
   return ra * ra * PetscAcosReal(ca) + rb * rb * PetscAcosReal(cb) - 0.5 * PetscSqrtReal(PetscMax(k, 0.0));
 }
 
-/* Unit vector from grain g along throat t, and its polar angle. */
+/* Unit vector from grain g along throat t; returns its polar angle, in
+ * (-pi, 2 pi]. */
 static double direction_from(const PnNetwork net, PetscInt t, PetscInt g, double *ux, double *uy)
 {
   const PetscBool from_a = net->throat[t].a == g ? PETSC_TRUE : PETSC_FALSE;

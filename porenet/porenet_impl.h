@@ -127,6 +127,7 @@ struct _p_PnNetwork {
   PetscInt  last_iterations;
   double    last_rnorm;
   PetscInt  nnz;
+  PetscInt  cell_size_max; /* corners of the largest cell, at the last full pattern */
   PetscInt *cluster, *sealed; /* scratch, npore */
 };
 

@@ -66,58 +66,54 @@ PetscErrorCode PnNetworkFreeSolver(PnNetwork net)
  * the diagonal among them, two throats between the same pores sharing
  * one entry; the diagonal's and the throats' positions recorded from
  * base. r holds the cell's corners. Returns the row's length. */
-static PetscInt fill_row(PnNetwork net, PetscInt i, RowEntry *r, PetscInt base, PetscInt *ja)
+static PetscInt fill_row(PnNetwork net, PetscInt i, RowEntry *ent, PetscInt base, PetscInt *ja)
 {
   const PetscInt s = net->cell_ptr[i], m = net->cell_ptr[i + 1] - s;
-  PetscInt       nr = 0, len = 0;
+  PetscInt       nent = 0, len = 0;
   PetscBool      diag_out = PETSC_FALSE;
   for (PetscInt k = 0; k < m; k++) {
     const PetscInt  t  = net->corner_throat_next[s + k];
     const PnThroat *th = &net->throat[t];
-    if (th->q >= 0) r[nr++] = th->p == i ? (RowEntry){th->q, t, 0} : (RowEntry){th->p, t, 1};
+    if (th->q >= 0) ent[nent++] = th->p == i ? (RowEntry){th->q, t, 0} : (RowEntry){th->p, t, 1};
   }
-  sort_row(r, nr);
-  for (PetscInt k = 0; k <= nr; k++) {
-    if (!diag_out && (k == nr || r[k].col > i)) {
+  sort_row(ent, nent);
+  for (PetscInt k = 0; k <= nent; k++) {
+    if (!diag_out && (k == nent || ent[k].col > i)) {
       net->diag_pos[i] = base + len;
       ja[len++]        = i;
       diag_out         = PETSC_TRUE;
     }
-    if (k == nr) break;
-    if (!(k > 0 && r[k].col == r[k - 1].col)) ja[len++] = r[k].col;
-    net->throat_pos[2 * r[k].throat + r[k].end] = base + len - 1;
+    if (k == nent) break;
+    if (!(k > 0 && ent[k].col == ent[k - 1].col)) ja[len++] = ent[k].col;
+    net->throat_pos[2 * ent[k].throat + ent[k].end] = base + len - 1;
   }
   return len;
 }
 
-static PetscInt max_cell_size(const PnNetwork net)
-{
-  PetscInt m = 0;
-  for (PetscInt i = 0; i < net->npore; i++) m = PetscMax(m, net->cell_ptr[i + 1] - net->cell_ptr[i]);
-  return m;
-}
-
-/* Flips keep every pore's number and, away from the hull, its number of
- * neighbours: only the rows of the flipped pores and of their neighbours
- * change, and they are written again where they are (O(1) a flip, where
- * building the pattern costs 12 ms at 2e5 pores). The matrix object stays,
- * so this serves only where no PETSc preconditioner holds the pattern
- * (the followed factor reads it again every step). Returns false, having
- * changed nothing the full build does not set, if a row's length changed. */
+/* Flips keep every pore's number and cell size and, away from the hull,
+ * its number of neighbours: only the rows of the flipped pores and of
+ * their neighbours change, and they are written again where they are
+ * (O(1) a flip, where building the pattern costs 12 ms at 2e5 pores). The
+ * matrix object stays, so this serves only where no PETSc preconditioner
+ * holds the pattern (the followed factor reads it again every step).
+ * Returns false, having changed nothing the full build does not set, if a
+ * row's length changed. */
 static PetscErrorCode patch_pattern(PnNetwork net, PetscInt nflips, const PetscInt *pairs, PetscBool *patched)
 {
-  const PetscInt *ia, *ja_const;
-  PetscInt       *ja, nr, mmax = max_cell_size(net);
-  PetscBool       done;
-  RowEntry       *r;
-  PetscInt       *row;
+  const PetscInt *ia;
+  PetscInt       *ja, *cols;
+  PetscContainer  owner;
+  CsrArrays      *csr;
+  RowEntry       *ent;
 
   PetscFunctionBeginUser;
   *patched = PETSC_FALSE;
-  PetscCall(MatGetRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ia, &ja_const, &done));
-  PetscCheck(done && nr == net->npore, PETSC_COMM_SELF, PETSC_ERR_PLIB, "matrix storage differs from the built pattern");
-  ja = (PetscInt *)ja_const; /* the arrays are ours (MatCreateSeqAIJWithArrays) */
-  PetscCall(PetscMalloc2(mmax + 1, &r, mmax + 1, &row));
+  PetscCall(PetscObjectQuery((PetscObject)net->A, "porenet_csr", (PetscObject *)&owner));
+  PetscCheck(owner, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the matrix is not on the pattern's own arrays");
+  PetscCall(PetscContainerGetPointer(owner, (void **)&csr));
+  ia = csr->i;
+  ja = csr->j;
+  PetscCall(PetscMalloc2(net->cell_size_max, &ent, net->cell_size_max + 1, &cols));
   *patched = PETSC_TRUE;
   for (PetscInt k = 0; k < 2 * nflips && *patched; k++) {
     const PetscInt p = pairs[k], s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
@@ -129,15 +125,17 @@ static PetscErrorCode patch_pattern(PnNetwork net, PetscInt nflips, const PetscI
         i                  = th->p == p ? th->q : th->p;
         if (i < 0) continue;
       }
-      len = fill_row(net, i, r, ia[i], row);
+      len = fill_row(net, i, ent, ia[i], cols);
       if (len != ia[i + 1] - ia[i]) {
         *patched = PETSC_FALSE;
         PetscCall(PetscInfo(NULL, "pore %" PetscInt_FMT " has %" PetscInt_FMT " neighbours after the flips, %" PetscInt_FMT " before: the pattern is built again\n", i, len - 1, ia[i + 1] - ia[i] - 1));
-      } else PetscCall(PetscArraycpy(&ja[ia[i]], row, len));
+      } else PetscCall(PetscArraycpy(&ja[ia[i]], cols, len));
     }
   }
-  PetscCall(PetscFree2(r, row));
-  PetscCall(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &nr, &ia, &ja_const, &done));
+  PetscCall(PetscFree2(ent, cols));
+  /* PETSc keeps no copy of the columns (it found no inodes: no row has the
+   * next one's columns), and the values are filled again before the next
+   * solve, which moves the matrix's state */
   PetscFunctionReturn(0);
 }
 
@@ -154,7 +152,7 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc, Pet
   const PetscInt n = net->npore;
   PetscInt      *ia, *ja, nnz = 0, ninterior = 0;
   CsrArrays     *csr;
-  RowEntry      *r;
+  RowEntry      *ent;
 
   PetscFunctionBeginUser;
   if (!keep_pc && net->factor) PetscCall(PnFactorForgetOrdering(net->factor)); /* renumbered pores */
@@ -199,13 +197,15 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc, Pet
     net->throat_pos_size = 2 * net->nthroat;
   }
   for (PetscInt t = 0; t < 2 * net->nthroat; t++) net->throat_pos[t] = -1;
-  PetscCall(PetscMalloc1(max_cell_size(net) + 1, &r));
+  net->cell_size_max = 0;
+  for (PetscInt i = 0; i < n; i++) net->cell_size_max = PetscMax(net->cell_size_max, net->cell_ptr[i + 1] - net->cell_ptr[i]);
+  PetscCall(PetscMalloc1(net->cell_size_max, &ent));
   ia[0] = 0;
   for (PetscInt i = 0; i < n; i++) {
-    nnz += fill_row(net, i, r, nnz, &ja[nnz]);
+    nnz += fill_row(net, i, ent, nnz, &ja[nnz]);
     ia[i + 1] = nnz;
   }
-  PetscCall(PetscFree(r));
+  PetscCall(PetscFree(ent));
   /* The matrix is made on these arrays, not a copy: at 2e5 pores, copying
    * them in through PETSc's preallocation took most of the 35 ms this
    * pattern cost after every step that flipped a cell. */
@@ -560,13 +560,12 @@ static PetscErrorCode solve(PnNetwork net, double dt)
    * is the cycle of least cost per step, judged on the last solve, with
    * no clock, so a run repeats exactly (a followed 2e5-pore factor counts
    * the flops of 26 of its triangular solves). A factor one step stale
-   * already costs CG two iterations more than a fresh one, and as many for
-   * many steps after: rebuilt once the solves had cost their first's flops
-   * plus the factor's (the ski-rental rule), it was rebuilt every 12 steps
-   * of jittered grains, where this rule keeps it through 210, and every
-   * 12 to 14 steps of drifting ones, now 15 to 20 (1e5 disks). One that is
-   * not counted (hypre's) is rebuilt when the iterations exceed twice
-   * their first count plus four. */
+   * already costs CG two iterations more than a fresh one, and about as
+   * many for many steps after: solves that stay a constant excess above
+   * the first are not what a rebuild buys back, so the rule that rebuilt
+   * once the excess reached the set-up (ski rental) rebuilt far too often.
+   * One that is not counted (hypre's) is rebuilt when the iterations
+   * exceed twice their first count plus four. */
   if (fresh) {
     net->pc_age            = 0;
     net->pc_dt             = dt;

@@ -485,19 +485,51 @@ static void followed_factor_within_tolerance(void **state)
   OK(PnPackFree(&pack));
 }
 
-/* With the followed factor, flips patch the rows of the matrix pattern
- * they change in place: the pattern, the diagonal's and every throat's
- * position are those a build from scratch gives. */
-static void patched_pattern_is_built_pattern(void **state)
+/* The matrix pattern against the throats, not the code that built it:
+ * every row sorted and holding its diagonal where diag_pos says; each
+ * interior throat's two positions in its pores' rows at the other pore's
+ * column, a hull throat's none; no row longer than its throats make it. */
+static void assert_pattern_matches_throats(PnNetwork net)
 {
-  PnPack          pack;
-  PnNetwork       net;
-  PnDisk         *moved;
-  PnUpdateInfo    info;
-  Mat             A_patched;
-  PetscInt        n, *ia, *ja, *diag, *tpos, patched_steps = 0;
-  const PetscInt *bi, *bj;
+  const PetscInt *ia, *ja;
+  PetscInt        n, *length;
   PetscBool       done;
+  OK(MatGetRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &n, &ia, &ja, &done));
+  assert_true(done && n == net->npore);
+  OK(PetscCalloc1(n, &length));
+  for (PetscInt i = 0; i < n; i++) {
+    for (PetscInt k = ia[i] + 1; k < ia[i + 1]; k++) assert_true(ja[k - 1] < ja[k]);
+    assert_true(net->diag_pos[i] >= ia[i] && net->diag_pos[i] < ia[i + 1] && ja[net->diag_pos[i]] == i);
+    length[i] = 1;
+  }
+  for (PetscInt t = 0; t < net->nthroat; t++) {
+    const PnThroat *th = &net->throat[t];
+    const PetscInt  at_p = net->throat_pos[2 * t], at_q = net->throat_pos[2 * t + 1];
+    if (th->q < 0) {
+      assert_true(at_p == -1 && at_q == -1);
+      continue;
+    }
+    assert_true(at_p >= ia[th->p] && at_p < ia[th->p + 1] && ja[at_p] == th->q);
+    assert_true(at_q >= ia[th->q] && at_q < ia[th->q + 1] && ja[at_q] == th->p);
+    length[th->p]++; /* two throats between the same pores share an entry: at most */
+    length[th->q]++;
+  }
+  for (PetscInt i = 0; i < n; i++) assert_true(ia[i + 1] - ia[i] <= length[i]);
+  OK(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &n, &ia, &ja, &done));
+  OK(PetscFree(length));
+}
+
+/* With the followed factor, flips patch the rows of the matrix pattern
+ * they change in place (the same matrix object); the patched pattern
+ * matches the throats, and the transient solve on it, and on patches of
+ * patches, meets the solver tolerance. */
+static void patched_pattern_matches_throats(void **state)
+{
+  PnPack       pack;
+  PnNetwork    net;
+  PnDisk      *moved;
+  PnUpdateInfo info;
+  PetscInt     patched_steps = 0;
   (void)state;
   OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 29, 0.02, &pack));
   OK(PetscMalloc1(pack.n, &moved));
@@ -505,35 +537,19 @@ static void patched_pattern_is_built_pattern(void **state)
   net = flipping_network(&pack);
   OK(PetscOptionsClearValue(NULL, "-porenet_factor_updates"));
   for (PetscInt s = 1; s <= 4; s++) {
-    const PetscInt *pi, *pj;
+    PetscObjectId before, after;
     jitter(&pack, 1.5e-6 * (PetscReal)s, 40 + (unsigned long)s, moved);
-    A_patched = net->A;
+    OK(PetscObjectGetId((PetscObject)net->A, &before));
     OK(PnNetworkUpdate(net, moved, &info));
+    OK(PetscObjectGetId((PetscObject)net->A, &after));
     assert_true(info.rebuilt && info.flips > 0 && !info.retriangulated && !info.dropped);
-    print_message("step %d: %d flips, pattern %s\n", (int)s, (int)info.flips, net->A == A_patched ? "patched in place" : "built");
-    if (net->A != A_patched) continue; /* a row changed its length: built */
-    patched_steps++;
-    n = net->npore;
-    OK(MatGetRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &n, &pi, &pj, &done));
-    OK(PetscMalloc4(n + 1, &ia, pi[n], &ja, n, &diag, 2 * net->nthroat, &tpos));
-    OK(PetscArraycpy(ia, pi, n + 1));
-    OK(PetscArraycpy(ja, pj, pi[n]));
-    OK(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &n, &pi, &pj, &done));
-    OK(PetscArraycpy(diag, net->diag_pos, n));
-    OK(PetscArraycpy(tpos, net->throat_pos, 2 * net->nthroat));
-    OK(PnNetworkBuildMatrixPattern(net, PETSC_TRUE, 0, NULL));
-    OK(MatGetRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &n, &bi, &bj, &done));
-    assert_memory_equal(ia, bi, sizeof(PetscInt) * (size_t)(n + 1));
-    assert_memory_equal(ja, bj, sizeof(PetscInt) * (size_t)ia[n]);
-    OK(MatRestoreRowIJ(net->A, 0, PETSC_FALSE, PETSC_FALSE, &n, &bi, &bj, &done));
-    assert_memory_equal(diag, net->diag_pos, sizeof(PetscInt) * (size_t)n);
-    assert_memory_equal(tpos, net->throat_pos, sizeof(PetscInt) * (size_t)(2 * net->nthroat));
-    OK(PetscFree4(ia, ja, diag, tpos));
+    print_message("step %d: %d flips, pattern %s\n", (int)s, (int)info.flips, after == before ? "patched in place" : "built");
+    if (after == before) patched_steps++;
+    assert_pattern_matches_throats(net);
     OK(PnNetworkSolveTransient(net, 1e-6));
-    assert_meets_solver_tolerance(net, "patched pattern");
+    assert_meets_solver_tolerance(net, after == before ? "patched pattern" : "built pattern");
   }
-  print_message("patched pattern: %d of 4 flipping steps patched in place\n", (int)patched_steps);
-  assert_true(patched_steps > 0);
+  assert_true(patched_steps >= 2);
   OK(PnNetworkDestroy(&net));
   OK(PetscFree(moved));
   OK(PnPackFree(&pack));
@@ -571,7 +587,7 @@ int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {cmocka_unit_test(keeps_identities), cmocka_unit_test(flips_repair_moderate_motion),
                                      cmocka_unit_test(preconditioner_reuse_within_tolerance), cmocka_unit_test(extrapolated_guess_saves_iterations),
-                                     cmocka_unit_test(factor_follows_the_matrix), cmocka_unit_test(followed_factor_within_tolerance), cmocka_unit_test(patched_pattern_is_built_pattern),
+                                     cmocka_unit_test(factor_follows_the_matrix), cmocka_unit_test(followed_factor_within_tolerance), cmocka_unit_test(patched_pattern_matches_throats),
                                      cmocka_unit_test(flip_pressure_mean)};
   return RUN(tests);
 }
