@@ -128,6 +128,7 @@ struct _p_PnNetwork {
   double    last_rnorm;
   PetscInt  nnz;
   PetscInt  cell_size_max; /* corners of the largest cell, at the last full pattern */
+  PetscBool pattern_patchable; /* PETSc holds no copy of the pattern's columns */
   PetscInt *cluster, *sealed; /* scratch, npore */
 };
 

@@ -65,7 +65,7 @@ PetscErrorCode PnNetworkFreeSolver(PnNetwork net)
  * pore is an edge of its cell), written at ja[0..): the columns sorted,
  * the diagonal among them, two throats between the same pores sharing
  * one entry; the diagonal's and the throats' positions recorded from
- * base. r holds the cell's corners. Returns the row's length. */
+ * base. ent has room for the cell's throats. Returns the row's length. */
 static PetscInt fill_row(PnNetwork net, PetscInt i, RowEntry *ent, PetscInt base, PetscInt *ja)
 {
   const PetscInt s = net->cell_ptr[i], m = net->cell_ptr[i + 1] - s;
@@ -133,9 +133,8 @@ static PetscErrorCode patch_pattern(PnNetwork net, PetscInt nflips, const PetscI
     }
   }
   PetscCall(PetscFree2(ent, cols));
-  /* PETSc keeps no copy of the columns (it found no inodes: no row has the
-   * next one's columns), and the values are filled again before the next
-   * solve, which moves the matrix's state */
+  /* the values are filled again before the next solve, which moves the
+   * matrix's state */
   PetscFunctionReturn(0);
 }
 
@@ -156,7 +155,7 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc, Pet
 
   PetscFunctionBeginUser;
   if (!keep_pc && net->factor) PetscCall(PnFactorForgetOrdering(net->factor)); /* renumbered pores */
-  if (keep_pc && pairs && net->factor && net->A && net->throat_pos_size == 2 * net->nthroat) {
+  if (keep_pc && pairs && net->factor && net->A && net->pattern_patchable && net->throat_pos_size == 2 * net->nthroat) {
     /* whether the factor is stale or not: it is built from the matrix */
     PetscBool patched;
     PetscCall(patch_pattern(net, nflips, pairs, &patched));
@@ -217,6 +216,14 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc, Pet
     PetscCall(PetscContainerSetUserDestroy(owner, csr_arrays_destroy));
     PetscCall(PetscObjectCompose((PetscObject)net->A, "porenet_csr", (PetscObject)owner));
     PetscCall(PetscContainerDestroy(&owner));
+  }
+  {
+    /* PETSc's only copy of the columns is the inodes it may find at
+     * assembly (runs of rows with the same columns, which a pore network
+     * all but never has): a patch would leave them stale */
+    PetscInt inodes;
+    PetscCall(MatInodeGetInodeSizes(net->A, &inodes, NULL, NULL));
+    net->pattern_patchable = inodes == 0 ? PETSC_TRUE : PETSC_FALSE;
   }
   PetscCall(MatSetOption(net->A, MAT_NEW_NONZERO_LOCATION_ERR, PETSC_TRUE));
   PetscCall(MatSetOption(net->A, MAT_SYMMETRIC, PETSC_TRUE));
