@@ -149,7 +149,7 @@ static PetscErrorCode patch_pattern(PnNetwork net, PetscInt nflips, const PetscI
 PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc, PetscInt nflips, const PetscInt *pairs)
 {
   const PetscInt n = net->npore;
-  PetscInt      *ia, *ja, nnz = 0, ninterior = 0;
+  PetscInt      *ia, *ja, nnz = 0;
   CsrArrays     *csr;
   RowEntry      *ent;
 
@@ -181,9 +181,9 @@ PetscErrorCode PnNetworkBuildMatrixPattern(PnNetwork net, PetscBool keep_pc, Pet
     PetscCall(KSPReset(net->ksp));
     PetscCall(KSPSetFromOptions(net->ksp));
   }
-  for (PetscInt t = 0; t < net->nthroat; t++) ninterior += net->throat[t].q >= 0;
+  /* a row holds its diagonal and at most one entry per corner of its cell */
   PetscCall(PetscNew(&csr));
-  PetscCall(PetscCalloc3(n + 1, &csr->i, n + 2 * ninterior, &csr->j, n + 2 * ninterior, &csr->a));
+  PetscCall(PetscCalloc3(n + 1, &csr->i, n + net->ncorner, &csr->j, n + net->ncorner, &csr->a));
   ia = csr->i;
   ja = csr->j;
   if (!net->diag_pos) {

@@ -254,6 +254,16 @@ static PnNetwork flipping_network(const PnPack *pack)
   return net;
 }
 
+/* A network made by make() whose preconditioner is the followed factor. */
+static PnNetwork with_factor_updates(PnNetwork (*make)(const PnPack *), const PnPack *pack)
+{
+  PnNetwork net;
+  OK(PetscOptionsSetValue(NULL, "-porenet_factor_updates", "1"));
+  net = make(pack);
+  OK(PetscOptionsClearValue(NULL, "-porenet_factor_updates"));
+  return net;
+}
+
 static void flips_repair_moderate_motion(void **state)
 {
   PnPack       pack;
@@ -466,9 +476,7 @@ static void followed_factor_within_tolerance(void **state)
   (void)state;
   OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 31, 0.02, &pack));
   OK(PetscMalloc1(pack.n, &moved));
-  OK(PetscOptionsSetValue(NULL, "-porenet_factor_updates", "1"));
-  net = network_on(&pack);
-  OK(PetscOptionsClearValue(NULL, "-porenet_factor_updates"));
+  net = with_factor_updates(network_on, &pack);
   OK(PnNetworkSetBoundary(net, PN_SIDE_YMAX, PN_BC_PRESSURE, 0));
   OK(PnNetworkSetUp(net));
   OK(PnNetworkSolveTransient(net, 1e-6));
@@ -533,9 +541,7 @@ static void patched_pattern_matches_throats(void **state)
   (void)state;
   OK(PnPackRandom(2000, 5e-5, 1e-4, 0.75, 29, 0.02, &pack));
   OK(PetscMalloc1(pack.n, &moved));
-  OK(PetscOptionsSetValue(NULL, "-porenet_factor_updates", "1"));
-  net = flipping_network(&pack);
-  OK(PetscOptionsClearValue(NULL, "-porenet_factor_updates"));
+  net = with_factor_updates(flipping_network, &pack);
   for (PetscInt s = 1; s <= 4; s++) {
     PetscObjectId before, after;
     jitter(&pack, 1.5e-6 * (PetscReal)s, 40 + (unsigned long)s, moved);
