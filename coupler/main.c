@@ -9,10 +9,12 @@ static const char help[] = "dempore: bonded DEM (LIGGGHTS) coupled to a pore net
 
 int main(int argc, char **argv)
 {
-  DpCoupler dp;
-  PetscBool help_only;
+  DpCoupler   dp;
+  PetscBool   help_only;
+  PetscMPIInt rank;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
   PetscCall(DpCouplerCreate(PETSC_COMM_WORLD, &dp));
   PetscCall(DpCouplerSetFromOptions(dp));
   PetscCall(PetscOptionsHasHelp(NULL, &help_only));
@@ -20,7 +22,9 @@ int main(int argc, char **argv)
     PetscCall(PnCheckUnusedOptions(PETSC_FALSE));
     PetscCall(DpCouplerPrepare(dp));
     PetscCall(DpCouplerRun(dp));
-    PetscCall(PnCheckUnusedOptions(PETSC_TRUE));
+    /* only rank 0 builds and solves the network, so only there are the
+     * solvers' options (-ksp_, -pc_, -mat_) all read */
+    PetscCall(PnCheckUnusedOptions(rank == 0 ? PETSC_TRUE : PETSC_FALSE));
   }
   PetscCall(DpCouplerDestroy(&dp));
   PetscCall(PetscFinalize());
