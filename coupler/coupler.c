@@ -252,19 +252,9 @@ PetscErrorCode DpCouplerSetFromOptions(DpCoupler dp)
     pc_given = pc_given || follow ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PetscOptionsHasName(NULL, NULL, "-porenet_pc_reuse", &reuse_given));
     if (!pc_given) {
-      PetscBool kind_given;
+      /* porenet makes this factor simplicial (network.c) */
       PetscCall(PetscOptionsSetValue(NULL, "-pc_type", "cholesky"));
       PetscCall(PetscOptionsSetValue(NULL, "-pc_factor_mat_solver_type", "cholmod"));
-      /* Simplicial: left to choose, CHOLMOD turns supernodal somewhere
-       * between 3e3 and 5e3 grains, where the supernodes of these
-       * networks are so small that its triangular solves, most of the
-       * coupling, run 1.6 to 2.7 times slower (PCApply 0.71 against 0.26
-       * ms at 5e3 lattice grains, 21 against 12.8 ms at 1e5; the
-       * factorisations, two in 100 couplings, 17 against 7 ms and 0.42
-       * against 0.59 s). At 1600 grains it is simplicial either way: the
-       * gas case's frames are the same bit for bit. */
-      PetscCall(PetscOptionsHasName(NULL, NULL, "-mat_cholmod_factor", &kind_given));
-      if (!kind_given) PetscCall(PetscOptionsSetValue(NULL, "-mat_cholmod_factor", "simplicial"));
     }
     if (!reuse_given) PetscCall(PetscOptionsSetValue(NULL, "-porenet_pc_reuse", "50"));
     PetscCall(PnNetworkCreate(&dp->net));
