@@ -22,8 +22,9 @@ int main(int argc, char **argv)
     PetscCall(PnCheckUnusedOptions(PETSC_FALSE));
     PetscCall(DpCouplerPrepare(dp));
     PetscCall(DpCouplerRun(dp));
-    /* only rank 0 builds and solves the network, so only there are the
-     * solvers' options (-ksp_, -pc_, -mat_) all read */
+    /* only rank 0 sets up and solves the network, so only there are the
+     * options read at set-up or solve (-mat_cholmod_*, -ksp_view) used;
+     * rank 0 alone refusing one ends the job (mpirun stops the others) */
     PetscCall(PnCheckUnusedOptions(rank == 0 ? PETSC_TRUE : PETSC_FALSE));
   }
   PetscCall(DpCouplerDestroy(&dp));

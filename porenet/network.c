@@ -1,7 +1,6 @@
 /* The PnNetwork object: inputs, options, set-up and the update that keeps
  * pore identities across grain motion. */
 #include <stdlib.h>
-#include <string.h>
 
 #include "porenet_impl.h"
 
@@ -398,25 +397,30 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
     net->true_residual_check = preonly ? PETSC_FALSE : PETSC_TRUE;
     if (preonly) {
       PetscCall(KSPSetInitialGuessNonzero(net->ksp, PETSC_FALSE));
-      net->pc_reuse_max = 0;
+      net->pc_reuse_max       = 0;
+      net->cholmod_simplicial = PETSC_FALSE;
     } else {
-      /* A CHOLMOD factor reused as CG's preconditioner is simplicial
-       * unless -mat_cholmod_factor says otherwise: left to choose, CHOLMOD
-       * turns supernodal between 6e3 and 1e4 pores, and these networks'
-       * supernodes are so small that its triangular solves, most of a
-       * reused factor's cost, run 1.6 to 2.7 times slower (PCApply at 2e5
-       * pores 19.3 against 10.1 ms in porenet_bench, at 1e4 lattice pores
-       * 0.71 against 0.26 ms in dempore). Its factorisations, rarer, take
-       * 1.1 (2e5 pores) to 2 (2e6) times as long. A direct solve (preonly)
-       * is all factorisation and keeps CHOLMOD's choice. */
+      /* A CHOLMOD factor reused as a Krylov method's preconditioner is
+       * simplicial unless -mat_cholmod_factor says otherwise: left to
+       * choose, CHOLMOD turns supernodal between 6e3 and 1e4 pores, and
+       * these networks' supernodes are so small that its triangular
+       * solves, most of a reused factor's cost, run about twice as slowly
+       * (PCApply at 2e5 pores 19.3 against 10.1 ms in porenet_bench, at
+       * 5e3 lattice grains 0.71 against 0.26 ms in dempore). Its
+       * factorisations, rarer, take 1.1 (2e5 pores) to 2 (2e6) times as
+       * long. A direct solve (preonly) is all factorisation and keeps
+       * CHOLMOD's choice. The option is set only while this network's
+       * preconditioner is built (solve.c), so that it reaches no other
+       * solver. */
       PC            pc;
       MatSolverType type = NULL;
-      PetscBool     cholesky, given;
+      PetscBool     cholesky, cholmod = PETSC_FALSE, given = PETSC_FALSE;
       PetscCall(KSPGetPC(net->ksp, &pc));
       PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCCHOLESKY, &cholesky));
       if (cholesky) PetscCall(PCFactorGetMatSolverType(pc, &type));
-      PetscCall(PetscOptionsHasName(NULL, NULL, "-mat_cholmod_factor", &given));
-      if (type && !strcmp(type, MATSOLVERCHOLMOD) && !given) PetscCall(PetscOptionsSetValue(NULL, "-mat_cholmod_factor", "simplicial"));
+      if (type) PetscCall(PetscStrcasecmp(type, MATSOLVERCHOLMOD, &cholmod));
+      if (cholmod) PetscCall(PetscOptionsHasName(NULL, NULL, "-mat_cholmod_factor", &given));
+      net->cholmod_simplicial = cholmod && !given ? PETSC_TRUE : PETSC_FALSE;
     }
   }
   PetscFunctionReturn(0);

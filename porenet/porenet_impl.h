@@ -115,6 +115,7 @@ struct _p_PnNetwork {
   double    dp_last_dt;
   double    pc_dt; /* time step of the matrix the preconditioner was built from (0: steady) */
   PetscBool true_residual_check; /* a direct solve (preonly) has none to make */
+  PetscBool cholmod_simplicial;  /* ask CHOLMOD for a simplicial factor while the preconditioner is built */
   KSP       ksp;
   PetscInt *diag_pos, *throat_pos; /* throat_pos: 2 per throat */
   PetscInt  throat_pos_size;

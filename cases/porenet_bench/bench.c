@@ -31,7 +31,7 @@ int main(int argc, char **argv)
   PnPack         pack;
   PnNetwork      net;
   PnDisk        *moved;
-  double        *f, *velocity, jitter = 1e-4, t_build, t_step = 0, dt = 1e-6;
+  double        *f, *velocity, jitter = 1e-4, t_build, t_steps = 0, t_step, dt = 1e-6;
   double         t_update = 0, t_geom = 0, t_asm = 0, t_solve = 0, t_forces = 0; /* event times when the timed steps start */
   PetscLogDouble mem, w0, w1;
   gsl_rng       *rng;
@@ -88,7 +88,7 @@ int main(int argc, char **argv)
       t_asm    = event_seconds(PN_EVENT_ASSEMBLE);
       t_solve  = event_seconds(PN_EVENT_SOLVE);
       t_forces = event_seconds(PN_EVENT_FORCES);
-      t_step    = 0;
+      t_steps   = 0;
       its_total = 0;
     }
     for (PetscInt i = 0; i < pack.n; i++) {
@@ -110,9 +110,9 @@ int main(int argc, char **argv)
     PetscCall(PetscTime(&w1));
     PetscCall(PnNetworkGetSolveInfo(net, &its, NULL));
     its_total += its;
-    t_step += w1 - w0;
+    t_steps += w1 - w0;
   }
-  t_step /= steps;
+  t_step = t_steps / steps;
   t_update = (event_seconds(PN_EVENT_UPDATE) - t_update) / steps;
   t_geom   = (event_seconds(PN_EVENT_GEOMETRY) - t_geom) / steps;
   t_asm    = (event_seconds(PN_EVENT_ASSEMBLE) - t_asm) / steps;
