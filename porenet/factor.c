@@ -75,11 +75,11 @@ PetscErrorCode PnFactorCreate(PnFactor *f)
   /* The factor ends as simplicial LDL', which the update routines need;
    * its triangular solves were also faster than a supernodal factor's (18
    * against 20 ms at 2e5 pores). Packed: room left in every column for
-   * the updates' fill slowed every triangular solve (2e5 pores: 11.2-11.4
-   * against 9.6-9.7 ms; 2e6, jittered: solve 0.326 against 0.297 us/pore)
-   * for the few columns that grow, which CHOLMOD moves to the end of the
-   * factor (2e6, drifting: solve 0.780 against 0.720 us/pore, peak memory
-   * 3.16 against 3.48 GB). It is computed supernodally (dense
+   * the updates' fill slowed every triangular solve, for the few columns
+   * that grow, which CHOLMOD moves to the end of the factor instead
+   * (unpacked against packed: 2e5 pores 11.2-11.4 against 9.6-9.7 ms a
+   * solve; 2e6 jittered 0.326 against 0.297 us/pore, drifting 0.780
+   * against 0.720 in 3.16 against 3.48 GB at the peak). It is computed supernodally (dense
    * blocks, BLAS) once the separators are large, by CHOLMOD's own measure,
    * flops per entry of L: at 2e6 pores (295) the supernodal factorisation
    * with its conversion took 5.8-7.5 s against 13.3-14.9 s simplicial; at
