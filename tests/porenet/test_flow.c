@@ -1,6 +1,10 @@
 /* Steady flow: closed-form lattice permeability, mass conservation,
  * scaling and symmetry, sealed clusters, extreme conductance contrast. */
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 #include "testutil.h"
 #include "../../porenet/porenet_impl.h"
@@ -372,12 +376,64 @@ static void diverged_solve_is_an_error(void **state)
   OK(PnPackFree(&pack));
 }
 
+/* CHOLMOD's factor kind as the KSP reports it (Common.supernodal: 0
+ * simplicial, 1 its own choice, 2 supernodal) after a steady solve with
+ * the options given (name, value pairs, cleared after). */
+static int cholmod_kind_after_solve(const PnPack *pack, const char *const *options, int nopt)
+{
+  PnNetwork   net;
+  PetscViewer viewer;
+  char        path[] = "/tmp/porenet_kspviewXXXXXX", line[256];
+  int         kind = -1, fd = mkstemp(path);
+  FILE       *in;
+  assert_true(fd >= 0);
+  close(fd);
+  for (int k = 0; k < nopt; k++) OK(PetscOptionsSetValue(NULL, options[2 * k], options[2 * k + 1]));
+  net = network_on(pack);
+  OK(PnNetworkSetBoundary(net, PN_SIDE_XMIN, PN_BC_PRESSURE, 1.0));
+  OK(PnNetworkSetBoundary(net, PN_SIDE_XMAX, PN_BC_PRESSURE, 0.0));
+  OK(PnNetworkSetUp(net));
+  OK(PnNetworkSolveSteady(net));
+  OK(PetscViewerASCIIOpen(PETSC_COMM_SELF, path, &viewer));
+  OK(KSPView(net->ksp, viewer));
+  OK(PetscViewerDestroy(&viewer));
+  in = fopen(path, "r");
+  assert_non_null(in);
+  while (fgets(line, sizeof(line), in))
+    if (strstr(line, "Common.supernodal ")) kind = atoi(strstr(line, "Common.supernodal ") + strlen("Common.supernodal "));
+  fclose(in);
+  remove(path);
+  OK(PnNetworkDestroy(&net));
+  for (int k = 0; k < nopt; k++) OK(PetscOptionsClearValue(NULL, options[2 * k]));
+  return kind;
+}
+
+/* A CHOLMOD factor that CG reuses is simplicial, and the request is gone
+ * from the options once it is built; a direct solve keeps CHOLMOD's own
+ * choice, and a kind the user gives is kept. */
+static void reused_cholmod_factor_is_simplicial(void **state)
+{
+  const char *const cg[]      = {"-pc_type", "cholesky", "-pc_factor_mat_solver_type", "cholmod"};
+  const char *const direct[]  = {"-pc_type", "cholesky", "-pc_factor_mat_solver_type", "cholmod", "-ksp_type", "preonly"};
+  const char *const chosen[]  = {"-pc_type", "cholesky", "-pc_factor_mat_solver_type", "CHOLMOD", "-mat_cholmod_factor", "supernodal"};
+  PnPack            pack;
+  PetscBool         left;
+  (void)state;
+  OK(PnPackRandom(500, 5e-5, 1e-4, 0.75, 23, 0.02, &pack));
+  assert_int_equal(cholmod_kind_after_solve(&pack, cg, 2), 0);
+  OK(PetscOptionsHasName(NULL, NULL, "-mat_cholmod_factor", &left));
+  assert_false(left);
+  assert_int_equal(cholmod_kind_after_solve(&pack, direct, 3), 1);
+  assert_int_equal(cholmod_kind_after_solve(&pack, chosen, 3), 2);
+  OK(PnPackFree(&pack));
+}
+
 int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(square_lattice_closed_form), cmocka_unit_test(permeability_scales_as_d2), cmocka_unit_test(rotation_swaps_kx_ky),
     cmocka_unit_test(steady_flow_conserves_mass), cmocka_unit_test(conductance_contrast_1e12), cmocka_unit_test(sealed_clusters),
-    cmocka_unit_test(bond_gate), cmocka_unit_test(diverged_solve_is_an_error), cmocka_unit_test(parameters_after_setup),
+    cmocka_unit_test(bond_gate), cmocka_unit_test(diverged_solve_is_an_error), cmocka_unit_test(reused_cholmod_factor_is_simplicial), cmocka_unit_test(parameters_after_setup),
     cmocka_unit_test(transient_mass_balance),
   };
   return RUN(tests);
