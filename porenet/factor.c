@@ -79,9 +79,9 @@ PetscErrorCode PnFactorCreate(PnFactor *f)
    * that grow, which CHOLMOD moves to the end of the factor instead
    * (unpacked against packed: 2e5 pores 11.2-11.4 against 9.6-9.7 ms a
    * solve; 2e6 jittered 0.326 against 0.297 us/pore, drifting 0.780
-   * against 0.720 in 3.16 against 3.48 GB at the peak). It is computed supernodally (dense
-   * blocks, BLAS) once the separators are large, by CHOLMOD's own measure,
-   * flops per entry of L: at 2e6 pores (295) the supernodal factorisation
+   * against 0.720 in 3.16 against 3.48 GB at the peak). It is computed
+   * supernodally (dense blocks, BLAS) once the separators are large, by
+   * CHOLMOD's own measure, flops per entry of L: at 2e6 pores (295) the supernodal factorisation
    * with its conversion took 5.8-7.5 s against 13.3-14.9 s simplicial; at
    * 6e5 (172) 1.9-2.1 against 2.0-2.4 s; at 2e5 (107) 0.35-0.43 against
    * 0.29-0.35 s. A converted factor keeps the supernodes' explicit zeros:

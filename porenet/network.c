@@ -402,13 +402,13 @@ PetscErrorCode PnNetworkSetFromOptions(PnNetwork net)
     } else {
       /* A CHOLMOD factor reused as a Krylov method's preconditioner is
        * simplicial unless -mat_cholmod_factor says otherwise: left to
-       * choose, CHOLMOD turns supernodal between 6e3 and 1e4 pores, and
+       * choose, CHOLMOD turns supernodal at about 1e4 pores, and
        * these networks' supernodes are so small that its triangular
        * solves, most of a reused factor's cost, run about twice as slowly
        * (PCApply at 2e5 pores 19.3 against 10.1 ms in porenet_bench, at
        * 5e3 lattice grains 0.71 against 0.26 ms in dempore). Its
-       * factorisations, rarer, take 1.1 (2e5 pores) to 2 (2e6) times as
-       * long. A direct solve (preonly) is all factorisation and keeps
+       * factorisations, rarer, take 1.1 (2e5 pores) to about 2 (2e6,
+       * factor.c's measurement) times as long. A direct solve (preonly) is all factorisation and keeps
        * CHOLMOD's choice. The option is set only while this network's
        * preconditioner is built (solve.c), so that it reaches no other
        * solver. */

@@ -494,9 +494,9 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     PetscCall(KSPSetOperators(net->ksp, net->A, net->P));
     PetscCall(KSPSetReusePreconditioner(net->ksp, fresh ? PETSC_FALSE : PETSC_TRUE));
     PetscCall(PetscGetFlops(&flops_setup));
-    if (net->cholmod_simplicial) PetscCall(PetscOptionsSetValue(NULL, "-mat_cholmod_factor", "simplicial"));
+    if (net->cholmod_simplicial && fresh) PetscCall(PetscOptionsSetValue(NULL, "-mat_cholmod_factor", "simplicial"));
     PetscCall(KSPSetUp(net->ksp)); /* a fresh preconditioner is built here */
-    if (net->cholmod_simplicial) PetscCall(PetscOptionsClearValue(NULL, "-mat_cholmod_factor"));
+    if (net->cholmod_simplicial && fresh) PetscCall(PetscOptionsClearValue(NULL, "-mat_cholmod_factor"));
     if (net->factor && fresh) {
       PetscCall(PetscLogEventBegin(PN_EVENT_FACTOR_BUILD, 0, 0, 0, 0));
       PetscCall(PnFactorBuild(net->factor, net->A, net->matrix_scale));
