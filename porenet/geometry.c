@@ -35,14 +35,17 @@ void PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeometry *g)
   g->intact     = th->bond >= 0 ? net->bond[th->bond].intact : PETSC_FALSE;
 }
 
+static void refresh_conductance(PnNetwork net, PetscInt t)
+{
+  PnThroatGeometry g;
+  PnNetworkThroatGeometry(net, t, &g);
+  net->throat_cond[t] = net->model->conductance(&net->cpar, &g);
+}
+
 PetscErrorCode PnNetworkRefreshConductances(PnNetwork net)
 {
   PetscFunctionBeginUser;
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    PnThroatGeometry g;
-    PnNetworkThroatGeometry(net, t, &g);
-    net->throat_cond[t] = net->model->conductance(&net->cpar, &g);
-  }
+  for (PetscInt t = 0; t < net->nthroat; t++) refresh_conductance(net, t);
   PetscFunctionReturn(0);
 }
 
@@ -90,11 +93,13 @@ static double to_side(const PnNetwork net, PnSide s, const PnDisk *g)
 static void exterior_regions(PnNetwork net, double cells_area)
 {
   double sum = 0, scale;
-  for (PetscInt t = 0; t < net->nthroat; t++)
-    if (net->throat[t].q < 0) net->hull_in[net->throat[t].b] = -1;
-  for (PetscInt t = 0; t < net->nthroat; t++)
-    if (net->throat[t].q < 0) net->hull_in[net->throat[t].b] = net->hull_in[net->throat[t].b] == -1 ? t : -2;
-  for (PetscInt t = 0; t < net->nthroat; t++) {
+  for (PetscInt h = 0; h < net->nhull; h++) net->hull_in[net->throat[net->hull_throat[h]].b] = -1;
+  for (PetscInt h = 0; h < net->nhull; h++) {
+    const PetscInt t = net->hull_throat[h], b = net->throat[t].b;
+    net->hull_in[b]  = net->hull_in[b] == -1 ? t : -2;
+  }
+  for (PetscInt h = 0; h < net->nhull; h++) {
+    const PetscInt  t  = net->hull_throat[h];
     const PnThroat *th = &net->throat[t];
     const PnSide    side = (PnSide)(-1 - th->q);
     const PnDisk   *ga = &net->grain[th->a], *gb = &net->grain[th->b];
@@ -103,9 +108,7 @@ static void exterior_regions(PnNetwork net, double cells_area)
     const double    along = PetscAbsReal(w[0] * (gb->y - ga->y) - w[1] * (gb->x - ga->x));
     const double   *start = w;
     double          area = 0.5 * (da + db) * along;
-    PetscInt        in;
-    if (th->q >= 0) continue;
-    in = net->hull_in[th->a];
+    const PetscInt  in   = net->hull_in[th->a];
     if (in >= 0 && net->throat[in].q != th->q) {
       /* The arc starts where the incoming throat's arc ended, so that the
        * arcs close around the grain whatever the turn (at a notch left by
@@ -128,11 +131,10 @@ static void exterior_regions(PnNetwork net, double cells_area)
   /* a grain that reaches past a hull edge covers its region as the sectors do (corner_leak) */
   for (PetscInt k = 0; k < net->nleak; k++)
     if (net->throat[net->leak[k].edge].q < 0) net->exterior_area[2 * net->leak[k].edge + 1] += net->leak[k].area;
-  for (PetscInt t = 0; t < net->nthroat && net->outer_regions; t++) {
-    const PnThroat *th = &net->throat[t];
-    double          area;
-    if (th->q >= 0) continue;
-    area = scale * net->exterior_area[2 * t] - net->exterior_area[2 * t + 1];
+  for (PetscInt h = 0; h < net->nhull && net->outer_regions; h++) {
+    const PetscInt  t    = net->hull_throat[h];
+    const PnThroat *th   = &net->throat[t];
+    const double    area = scale * net->exterior_area[2 * t] - net->exterior_area[2 * t + 1];
     /* grains across the box side can cover more than the region: the
      * capacity stays positive, the swept volume keeps the true change */
     net->pore_volume[th->p] += PetscMax(area, 0) * net->h;
@@ -236,6 +238,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
 
   PetscFunctionBeginUser;
   net->dswept_valid = PETSC_FALSE;
+  net->nhull        = 0;
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnDisk *a = &net->grain[net->throat[t].a], *b = &net->grain[net->throat[t].b];
     double        ex = b->x - a->x, ey = b->y - a->y, d = PetscSqrtReal(ex * ex + ey * ey);
@@ -243,23 +246,27 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     net->throat_dir[2 * t + 1] = ey / d;
     net->throat_angle[t]       = PetscAtan2Real(ey, ex);
     net->throat_gap[t]         = d - a->r - b->r;
+    if (net->throat[t].q < 0) net->hull_throat[net->nhull++] = t;
   }
   net->nleak = 0;
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
     const PnDisk  *o = &net->grain[net->cell_grain[s]];
-    double         nx = 0, ny = 0, area2 = 0, sectors = 0, edge2[3] = {0, 0, 0}, wrap_all = 0, wrap_straightest = 0, theta_min = PETSC_MAX_REAL;
+    double         nx = 0, ny = 0, area2 = 0, sectors = 0, edge2[3] = {0, 0, 0}, wrap_all = 0, wrap_straightest = 0, theta_min = PETSC_MAX_REAL, lenses = 0;
     for (PetscInt k = 0; k < m; k++) {
       const PetscInt g = net->cell_grain[s + k];
-      const PnDisk  *c = &net->grain[g], *n = &net->grain[net->cell_grain[s + (k + 1) % m]];
+      const PnDisk  *c = &net->grain[g], *n = &net->grain[net->cell_grain[s + PnCornerNext(k, m)]];
       double         tnx, tny, tpx, tpy, theta;
       nx += c->x;
       ny += c->y;
       area2 += (c->x - o->x) * (n->y - o->y) - (c->y - o->y) * (n->x - o->x);
       if (m == 3) edge2[(k + 2) % 3] = PetscSqr(n->x - c->x) + PetscSqr(n->y - c->y); /* the edge opposite corner k + 2 */
+      /* Overlapping neighbours: both sectors covered the half-lens inside
+       * the cell, so it was subtracted twice. */
+      if (net->throat_gap[net->corner_throat_next[s + k]] < 0) lenses += 0.5 * lens_area(net->throat_gap[net->corner_throat_next[s + k]] + c->r + n->r, c->r, n->r);
       /* the angle from t_next ccw to t_prev, in (-pi, pi]: from the
        * throats' angles, one arctangent per throat instead of one per corner */
-      theta = direction_from(net, net->corner_throat_next[s + (k + m - 1) % m], g, &tpx, &tpy);
+      theta = direction_from(net, net->corner_throat_next[s + PnCornerPrev(k, m)], g, &tpx, &tpy);
       theta -= direction_from(net, net->corner_throat_next[s + k], g, &tnx, &tny);
       if (theta > PETSC_PI) theta -= 2 * PETSC_PI;
       else if (theta <= -PETSC_PI) theta += 2 * PETSC_PI;
@@ -290,19 +297,10 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     net->pore_node[2 * p + 1] = ny / m;
     net->pore_area[p]         = 0.5 * area2 - sectors;
     net->pore_swept[p]        = net->pore_area[p] * net->h;
+    net->pore_area[p] += lenses;
     cells_area += 0.5 * area2;
   }
   apply_leaks(net);
-  /* Overlapping neighbours: both sectors covered the half-lens inside the
-   * cell, so it was subtracted twice. */
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnThroat *th = &net->throat[t];
-    if (net->throat_gap[t] < 0) {
-      const double ra = net->grain[th->a].r, rb = net->grain[th->b].r, half = 0.5 * lens_area(net->throat_gap[t] + ra + rb, ra, rb);
-      net->pore_area[th->p] += half;
-      if (th->q >= 0) net->pore_area[th->q] += half;
-    }
-  }
   for (PetscInt p = 0; p < net->npore; p++) {
     if (net->pore_area[p] < min_area) {
       net->pore_area[p] = min_area;
@@ -330,7 +328,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
       L = PetscMax(PetscAbsReal(u[0] * (np[1] - a->y) - u[1] * (np[0] - a->x)), net->throat_gap[t]);
     }
     net->throat_length[t] = PetscMax(L, min_length);
+    refresh_conductance(net, t);
   }
-  PetscCall(PnNetworkRefreshConductances(net));
   PetscFunctionReturn(0);
 }

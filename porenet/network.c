@@ -78,7 +78,8 @@ static PetscErrorCode free_geometry(PnNetwork net)
   PetscCall(PetscFree(net->corner_dswept));
   PetscCall(PetscFree3(net->split_p, net->split_dV, net->split_work));
   net->dswept_valid = net->split_valid = PETSC_FALSE;
-  PetscCall(PetscFree3(net->exterior_force, net->hull_in, net->exterior_area));
+  PetscCall(PetscFree4(net->exterior_force, net->hull_in, net->exterior_area, net->hull_throat));
+  net->nhull = 0;
   PetscFunctionReturn(0);
 }
 
@@ -89,7 +90,7 @@ static PetscErrorCode alloc_geometry(PnNetwork net)
   PetscCall(PetscMalloc5(net->nthroat + 1, &net->throat_gap, net->nthroat + 1, &net->throat_length, net->nthroat + 1, &net->throat_cond,
                          2 * net->nthroat + 1, &net->throat_dir, net->nthroat + 1, &net->throat_angle));
   PetscCall(PetscMalloc1(2 * net->ncorner + 1, &net->corner_force));
-  PetscCall(PetscMalloc3(4 * net->nthroat + 1, &net->exterior_force, net->ngrain + 1, &net->hull_in, 2 * net->nthroat + 1, &net->exterior_area));
+  PetscCall(PetscMalloc4(4 * net->nthroat + 1, &net->exterior_force, net->ngrain + 1, &net->hull_in, 2 * net->nthroat + 1, &net->exterior_area, net->nthroat + 1, &net->hull_throat));
   PetscFunctionReturn(0);
 }
 
@@ -120,11 +121,12 @@ static PetscErrorCode check_disks(PetscInt n, const PnDisk *d)
 {
   PetscFunctionBeginUser;
   for (PetscInt i = 0; i < n; i++) {
-    PetscCheck(PetscIsNormalReal(d[i].x) || d[i].x == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "disk %" PetscInt_FMT ": x = %g is not finite", i,
-               d[i].x);
-    PetscCheck(PetscIsNormalReal(d[i].y) || d[i].y == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "disk %" PetscInt_FMT ": y = %g is not finite", i,
-               d[i].y);
-    PetscCheck(PetscIsNormalReal(d[i].r) && d[i].r > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+    /* C's isfinite and isnormal are inline, and this runs on every disk
+     * every coupling step. A subnormal coordinate is finite; a subnormal
+     * radius would square to zero. */
+    PetscCheck(isfinite(d[i].x), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "disk %" PetscInt_FMT ": x = %g is not finite", i, d[i].x);
+    PetscCheck(isfinite(d[i].y), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "disk %" PetscInt_FMT ": y = %g is not finite", i, d[i].y);
+    PetscCheck(isnormal(d[i].r) && d[i].r > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
                "disk %" PetscInt_FMT ": radius %g is not positive and finite", i, d[i].r);
   }
   PetscFunctionReturn(0);

@@ -85,6 +85,7 @@ struct _p_PnNetwork {
   PetscBool split_valid;
   PetscInt  split_pockets; /* dry pockets marked in sealed[] for the split's steps */
   double *exterior_force; /* hull throat: force per unit p h on its grains' outer arcs, a then b, 4 per throat */
+  PetscInt *hull_throat, nhull; /* the throats with q < 0, ascending, listed by every geometry pass */
   PetscInt *hull_in; /* scratch, per grain: the hull throat ending there */
   double   *exterior_area; /* scratch, per throat: outer region polygon and sectors */
   double  r_mean;
@@ -136,6 +137,17 @@ struct _p_PnNetwork {
 /* CG's preconditioner becomes a CHOLMOD factor followed by rank updates
  * (-porenet_factor_updates; solve.c, factor.c). */
 PetscErrorCode PnNetworkUseFactorUpdates(PnNetwork net);
+
+/* The next and previous of a cell's m corners, without the integer
+ * division of (k + 1) % m: they run for every corner every coupling step. */
+static inline PetscInt PnCornerNext(PetscInt k, PetscInt m)
+{
+  return k + 1 < m ? k + 1 : 0;
+}
+static inline PetscInt PnCornerPrev(PetscInt k, PetscInt m)
+{
+  return k > 0 ? k - 1 : m - 1;
+}
 
 /* Twice the signed area of the triangle a b c: positive counter-clockwise. */
 static inline double PnOrientation(const PnDisk *a, const PnDisk *b, const PnDisk *c)

@@ -273,9 +273,10 @@ static PetscInt find_sealed_pores(PnNetwork net, PetscInt *sealed)
       if (a != b) parent[a] = b;
     }
   }
-  for (PetscInt t = 0; t < net->nthroat; t++) {
+  for (PetscInt h = 0; h < net->nhull; h++) {
+    const PetscInt  t  = net->hull_throat[h];
     const PnThroat *th = &net->throat[t];
-    if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE && PnFlowConductance(net, t) > 0) sealed[PnFindRoot(parent, th->p)] = 0;
+    if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE && PnFlowConductance(net, t) > 0) sealed[PnFindRoot(parent, th->p)] = 0;
   }
   for (PetscInt i = 0; i < net->npore; i++)
     if (net->phase[i] == PN_FILLING) sealed[PnFindRoot(parent, i)] = 0; /* a held pore fixes its cluster's level */
@@ -624,11 +625,10 @@ static PetscErrorCode solve(PnNetwork net, double dt)
 static void boundary_inflows(PnNetwork net, double q[PN_NSIDES])
 {
   for (int s = 0; s < PN_NSIDES; s++) q[s] = 0;
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnThroat *th = &net->throat[t];
-    PnSide          side;
-    if (th->q >= 0) continue;
-    side = (PnSide)(-1 - th->q);
+  for (PetscInt h = 0; h < net->nhull; h++) {
+    const PetscInt  t    = net->hull_throat[h];
+    const PnThroat *th   = &net->throat[t];
+    const PnSide    side = (PnSide)(-1 - th->q);
     if (net->bc_type[side] == PN_BC_PRESSURE) q[side] += PnFlowConductance(net, t) * (net->bc_pressure[side] - net->pressure[th->p]);
   }
 }
@@ -695,12 +695,11 @@ PetscErrorCode PnNetworkComputeForcesFrom(PnNetwork net, const double *pressure,
     f[2 * g] += dph * l->arc[0];
     f[2 * g + 1] += dph * l->arc[1];
   }
-  for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnThroat *th = &net->throat[t];
+  for (PetscInt h = 0; h < net->nhull; h++) {
+    const PetscInt  t    = net->hull_throat[h];
+    const PnThroat *th   = &net->throat[t];
     const PnSide    side = (PnSide)(-1 - th->q);
-    double          ph;
-    if (th->q >= 0) continue;
-    ph = (net->bc_type[side] == PN_BC_PRESSURE ? net->bc_pressure[side] : pressure[th->p]) * net->h;
+    const double    ph   = (net->bc_type[side] == PN_BC_PRESSURE ? net->bc_pressure[side] : pressure[th->p]) * net->h;
     f[2 * th->a] += ph * net->exterior_force[4 * t];
     f[2 * th->a + 1] += ph * net->exterior_force[4 * t + 1];
     f[2 * th->b] += ph * net->exterior_force[4 * t + 2];

@@ -42,13 +42,13 @@ PetscErrorCode PnNetworkBuildThroats(PnNetwork net)
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
     for (PetscInt k = 0; k < m; k++) {
       corner_pore[s + k] = p;
-      start[PetscMin(net->cell_grain[s + k], net->cell_grain[s + (k + 1) % m]) + 1]++;
+      start[PetscMin(net->cell_grain[s + k], net->cell_grain[s + PnCornerNext(k, m)]) + 1]++;
     }
   }
   for (PetscInt g = 0; g < net->ngrain; g++) start[g + 1] += start[g];
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
-    for (PetscInt k = 0; k < m; k++) entry[start[PetscMin(net->cell_grain[s + k], net->cell_grain[s + (k + 1) % m])]++] = s + k;
+    for (PetscInt k = 0; k < m; k++) entry[start[PetscMin(net->cell_grain[s + k], net->cell_grain[s + PnCornerNext(k, m)])]++] = s + k;
   }
   for (PetscInt g = net->ngrain; g > 0; g--) start[g] = start[g - 1]; /* back to bucket starts */
   start[0] = 0;
@@ -58,7 +58,7 @@ PetscErrorCode PnNetworkBuildThroats(PnNetwork net)
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
     for (PetscInt k = 0; k < m; k++) {
-      const PetscInt a = net->cell_grain[s + k], b = net->cell_grain[s + (k + 1) % m], lo = PetscMin(a, b);
+      const PetscInt a = net->cell_grain[s + k], b = net->cell_grain[s + PnCornerNext(k, m)], lo = PetscMin(a, b);
       PnThroat      *t = &net->throat[nt];
       PetscInt       twins = 0;
       if (net->corner_throat_next[s + k] >= 0) continue;
@@ -122,7 +122,7 @@ static double cell_turn(const PnNetwork net, PetscInt p)
   const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
   double         w = 0;
   for (PetscInt k = 0; k < m; k++)
-    w = PetscMax(w, -PnOrientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + (k + 1) % m]], &net->grain[net->cell_grain[s + (k + 2) % m]]));
+    w = PetscMax(w, -PnOrientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + PnCornerNext(k, m)]], &net->grain[net->cell_grain[s + PnCornerNext(PnCornerNext(k, m), m)]]));
   return w / (net->r_mean * net->r_mean);
 }
 
@@ -131,7 +131,7 @@ static PetscBool inside_cell(const PnNetwork net, PetscInt p, const PnDisk *g)
 {
   const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
   for (PetscInt k = 0; k < m; k++)
-    if (PnOrientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + (k + 1) % m]], g) <= 0) return PETSC_FALSE;
+    if (PnOrientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + PnCornerNext(k, m)]], g) <= 0) return PETSC_FALSE;
   return PETSC_TRUE;
 }
 
@@ -171,7 +171,7 @@ PetscErrorCode PnNetworkPowerTestThroat(PnNetwork net, PetscInt t, double *viola
   s = net->cell_ptr[th->p];
   m = net->cell_ptr[th->p + 1] - s;
   for (k = 0; k < m && net->cell_grain[s + k] != th->b; k++) {}
-  c = net->cell_grain[s + (k + 1) % m];
+  c = net->cell_grain[s + PnCornerNext(k, m)];
   s = net->cell_ptr[th->q];
   m = net->cell_ptr[th->q + 1] - s;
   for (k = 0; k < m; k++) {
@@ -220,7 +220,7 @@ static PetscInt corner_of_edge(const PnNetwork net, PetscInt p, PetscInt a, Pets
 {
   const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
   for (PetscInt k = 0; k < m; k++)
-    if (net->cell_grain[s + k] == a && net->cell_grain[s + (k + 1) % m] == b) return s + k;
+    if (net->cell_grain[s + k] == a && net->cell_grain[s + PnCornerNext(k, m)] == b) return s + k;
   return -1;
 }
 

@@ -168,9 +168,10 @@ static void mark_drained_brine(PnNetwork net, const PetscInt *ptr, const PetscIn
 {
   PetscInt head = 0, tail = 0;
   for (PetscInt i = 0; i < net->npore; i++) drained[i] = PETSC_FALSE;
-  for (PetscInt t = 0; t < net->nthroat; t++) {
+  for (PetscInt h = 0; h < net->nhull; h++) {
+    const PetscInt  t  = net->hull_throat[h];
     const PnThroat *th = &net->throat[t];
-    if (th->q < 0 && net->throat_cond[t] > 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE && net->phase[th->p] == PN_BRINE && !drained[th->p]) {
+    if (net->throat_cond[t] > 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE && net->phase[th->p] == PN_BRINE && !drained[th->p]) {
       drained[th->p] = PETSC_TRUE;
       queue[tail++]  = th->p;
     }

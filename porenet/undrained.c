@@ -24,7 +24,7 @@ static PetscErrorCode swept_gradient(PnNetwork net)
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
     double        *G = &net->corner_dswept[2 * s];
     for (PetscInt k = 0; k < m; k++) {
-      const PetscInt next = (k + 1) % m, prev = (k + m - 1) % m;
+      const PetscInt next = PnCornerNext(k, m), prev = PnCornerPrev(k, m);
       const PnDisk  *c = &net->grain[net->cell_grain[s + k]], *cn = &net->grain[net->cell_grain[s + next]], *cp = &net->grain[net->cell_grain[s + prev]];
       const double   nx = cn->x - c->x, ny = cn->y - c->y, px = cp->x - c->x, py = cp->y - c->y;
       const double   nn = nx * nx + ny * ny, pp = px * px + py * py, sector = 0.5 * c->r * c->r;
@@ -168,9 +168,10 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
       }
       net->split_p[i] = n / d;
     }
-  for (PetscInt t = 0; t < net->nthroat; t++) {
+  for (PetscInt h = 0; h < net->nhull; h++) {
+    const PetscInt  t  = net->hull_throat[h];
     const PnThroat *th = &net->throat[t];
-    if (th->q < 0 && net->bc_type[-1 - th->q] == PN_BC_PRESSURE) net->split_outflow += PnFlowConductance(net, t) * (net->split_p[th->p] - net->bc_pressure[-1 - th->q]) * dt;
+    if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) net->split_outflow += PnFlowConductance(net, t) * (net->split_p[th->p] - net->bc_pressure[-1 - th->q]) * dt;
   }
   *p = net->split_p;
   PetscFunctionReturn(0);
