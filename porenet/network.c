@@ -445,6 +445,7 @@ static PetscErrorCode remove_cells(PnNetwork net, const PetscBool *drop)
   net->npore        = np;
   PetscCall(PetscFree(net->throat));
   PetscCall(PetscFree(net->corner_throat_next));
+  net->nhull = 0;
   PetscFunctionReturn(0);
 }
 

@@ -93,7 +93,7 @@ PetscErrorCode PnNetworkFreeTopology(PnNetwork net)
   PetscCall(PetscFree(net->cell_grain));
   PetscCall(PetscFree(net->corner_throat_next));
   PetscCall(PetscFree(net->throat));
-  net->npore = net->ncorner = net->nthroat = 0;
+  net->npore = net->ncorner = net->nthroat = net->nhull = 0; /* the hull list is of these throats */
   net->suspect_valid = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
