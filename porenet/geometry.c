@@ -254,7 +254,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     const PnDisk  *o = &net->grain[net->cell_grain[s]];
     double         nx = 0, ny = 0, area2 = 0, sectors = 0, edge2[3] = {0, 0, 0}, wrap_all = 0, wrap_straightest = 0, theta_min = PETSC_MAX_REAL, lenses = 0;
     for (PetscInt k = 0; k < m; k++) {
-      const PetscInt g = net->cell_grain[s + k];
+      const PetscInt g = net->cell_grain[s + k], t_next = net->corner_throat_next[s + k];
       const PnDisk  *c = &net->grain[g], *n = &net->grain[net->cell_grain[s + PnCornerNext(k, m)]];
       double         tnx, tny, tpx, tpy, theta;
       nx += c->x;
@@ -263,11 +263,11 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
       if (m == 3) edge2[(k + 2) % 3] = PetscSqr(n->x - c->x) + PetscSqr(n->y - c->y); /* the edge opposite corner k + 2 */
       /* Overlapping neighbours: both sectors covered the half-lens inside
        * the cell, so it was subtracted twice. */
-      if (net->throat_gap[net->corner_throat_next[s + k]] < 0) lenses += 0.5 * lens_area(net->throat_gap[net->corner_throat_next[s + k]] + c->r + n->r, c->r, n->r);
+      if (net->throat_gap[t_next] < 0) lenses += 0.5 * lens_area(net->throat_gap[t_next] + c->r + n->r, c->r, n->r);
       /* the angle from t_next ccw to t_prev, in (-pi, pi]: from the
        * throats' angles, one arctangent per throat instead of one per corner */
       theta = direction_from(net, net->corner_throat_next[s + PnCornerPrev(k, m)], g, &tpx, &tpy);
-      theta -= direction_from(net, net->corner_throat_next[s + k], g, &tnx, &tny);
+      theta -= direction_from(net, t_next, g, &tnx, &tny);
       if (theta > PETSC_PI) theta -= 2 * PETSC_PI;
       else if (theta <= -PETSC_PI) theta += 2 * PETSC_PI;
       sectors += 0.5 * c->r * c->r * theta;
