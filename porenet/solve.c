@@ -405,8 +405,9 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
     for (PetscInt i = 0; i < net->npore; i++) dmax = PetscMax(dmax, PetscRealPart(a[net->diag_pos[i]]));
     net->matrix_scale = dmax > 0 ? dmax : 1;
     if (dmax > 0) {
-      for (PetscInt k = 0; k < net->nnz; k++) a[k] /= dmax;
-      for (PetscInt i = 0; i < net->npore; i++) b[i] /= dmax;
+      const double inv = 1 / dmax; /* a division per entry was a seventh of the assembly */
+      for (PetscInt k = 0; k < net->nnz; k++) a[k] *= inv;
+      for (PetscInt i = 0; i < net->npore; i++) b[i] *= inv;
     }
   }
   if (*nsealed) {

@@ -280,12 +280,15 @@ PetscErrorCode PnNetworkInvade(PnNetwork net, PetscInt max_entries, PetscInt *ni
 
 PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
 {
-  PetscBool changed = PETSC_FALSE, *drained = NULL;
+  PetscBool changed = PETSC_FALSE, *drained = NULL, filling = PETSC_FALSE;
   PetscInt *ptr = NULL, *adj = NULL, *queue = NULL;
   double    V;
 
   PetscFunctionBeginUser;
-  for (PetscInt t = 0; t < net->nthroat; t++) {
+  /* most steps have no filling pore: a look at the phases spares the
+   * pass over every throat */
+  for (PetscInt i = 0; i < net->npore && !filling; i++) filling = net->phase[i] == PN_FILLING ? PETSC_TRUE : PETSC_FALSE;
+  for (PetscInt t = 0; filling && t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
     const double    g  = PnFlowConductance(net, t);
     double          q; /* brine flow from p to q */
@@ -305,7 +308,7 @@ PetscErrorCode PnNetworkAdvanceFilling(PnNetwork net, double dt)
    * held, which its neighbours take back. Brine pushed back past the
    * throat: the membrane retreats, the pore is brine again, and the brine
    * beyond its volume goes on to its neighbours. */
-  for (PetscInt i = 0; i < net->npore; i++) {
+  for (PetscInt i = 0; filling && i < net->npore; i++) {
     double    dv, fill;
     PetscBool emptied;
     if (net->phase[i] != PN_FILLING || (net->fill_volume[i] < net->volume_prev[i] && net->fill_volume[i] >= 0)) continue;
