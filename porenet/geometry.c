@@ -239,20 +239,29 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
   PetscFunctionBeginUser;
   net->dswept_valid = PETSC_FALSE;
   net->nhull        = 0;
+  PetscCall(PetscArrayzero(net->pore_area, net->npore)); /* the half-lenses gather here first */
   for (PetscInt t = 0; t < net->nthroat; t++) {
-    const PnDisk *a = &net->grain[net->throat[t].a], *b = &net->grain[net->throat[t].b];
-    double        ex = b->x - a->x, ey = b->y - a->y, d = PetscSqrtReal(ex * ex + ey * ey);
+    const PnThroat *th = &net->throat[t];
+    const PnDisk   *a = &net->grain[th->a], *b = &net->grain[th->b];
+    double          ex = b->x - a->x, ey = b->y - a->y, d = PetscSqrtReal(ex * ex + ey * ey);
     net->throat_dir[2 * t]     = ex / d;
     net->throat_dir[2 * t + 1] = ey / d;
     net->throat_angle[t]       = PetscAtan2Real(ey, ex);
     net->throat_gap[t]         = d - a->r - b->r;
-    if (net->throat[t].q < 0) net->hull_throat[net->nhull++] = t;
+    if (th->q < 0) net->hull_throat[net->nhull++] = t;
+    if (net->throat_gap[t] < 0) {
+      /* Overlapping neighbours: both sectors covered the half-lens inside
+       * each cell, so it was subtracted twice. */
+      const double half = 0.5 * lens_area(d, a->r, b->r);
+      net->pore_area[th->p] += half;
+      if (th->q >= 0) net->pore_area[th->q] += half;
+    }
   }
   net->nleak = 0;
   for (PetscInt p = 0; p < net->npore; p++) {
     const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
     const PnDisk  *o = &net->grain[net->cell_grain[s]];
-    double         nx = 0, ny = 0, area2 = 0, sectors = 0, edge2[3] = {0, 0, 0}, wrap_all = 0, wrap_straightest = 0, theta_min = PETSC_MAX_REAL, lenses = 0;
+    double         nx = 0, ny = 0, area2 = 0, sectors = 0, edge2[3] = {0, 0, 0}, wrap_all = 0, wrap_straightest = 0, theta_min = PETSC_MAX_REAL, cell;
     for (PetscInt k = 0; k < m; k++) {
       const PetscInt g = net->cell_grain[s + k], t_next = net->corner_throat_next[s + k];
       const PnDisk  *c = &net->grain[g], *n = &net->grain[net->cell_grain[s + PnCornerNext(k, m)]];
@@ -261,9 +270,6 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
       ny += c->y;
       area2 += (c->x - o->x) * (n->y - o->y) - (c->y - o->y) * (n->x - o->x);
       if (m == 3) edge2[(k + 2) % 3] = PetscSqr(n->x - c->x) + PetscSqr(n->y - c->y); /* the edge opposite corner k + 2 */
-      /* Overlapping neighbours: both sectors covered the half-lens inside
-       * the cell, so it was subtracted twice. */
-      if (net->throat_gap[t_next] < 0) lenses += 0.5 * lens_area(net->throat_gap[t_next] + c->r + n->r, c->r, n->r);
       /* the angle from t_next ccw to t_prev, in (-pi, pi]: from the
        * throats' angles, one arctangent per throat instead of one per corner */
       theta = direction_from(net, net->corner_throat_next[s + PnCornerPrev(k, m)], g, &tpx, &tpy);
@@ -295,9 +301,9 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     }
     net->pore_node[2 * p]     = nx / m;
     net->pore_node[2 * p + 1] = ny / m;
-    net->pore_area[p]         = 0.5 * area2 - sectors;
-    net->pore_swept[p]        = net->pore_area[p] * net->h;
-    net->pore_area[p] += lenses;
+    cell                      = 0.5 * area2 - sectors;
+    net->pore_swept[p]        = cell * net->h;
+    net->pore_area[p] += cell;
     cells_area += 0.5 * area2;
   }
   apply_leaks(net);
