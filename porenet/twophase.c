@@ -373,8 +373,10 @@ PetscErrorCode PnNetworkGasAtSide(PnNetwork net, PnSide side, PetscBool *reached
 {
   PetscFunctionBeginUser;
   *reached = PETSC_FALSE;
-  for (PetscInt t = 0; t < net->nthroat && !*reached; t++)
-    if (net->throat[t].q == -1 - (PetscInt)side && net->phase[net->throat[t].p] == PN_GAS) *reached = PETSC_TRUE;
+  for (PetscInt h = 0; h < net->nhull && !*reached; h++) {
+    const PnThroat *th = &net->throat[net->hull_throat[h]];
+    if (th->q == -1 - (PetscInt)side && net->phase[th->p] == PN_GAS) *reached = PETSC_TRUE;
+  }
   PetscFunctionReturn(0);
 }
 
