@@ -149,6 +149,10 @@ static inline PetscInt PnCornerPrev(PetscInt k, PetscInt m)
   return k > 0 ? k - 1 : m - 1;
 }
 
+/* solve.c: brine flow into the network through each held side (m^3/s)
+ * at the given pore pressures, in one pass over the hull throats. */
+void PnNetworkBoundaryInflows(PnNetwork net, const double *pressure, double q[PN_NSIDES]);
+
 /* Twice the signed area of the triangle a b c: positive counter-clockwise. */
 static inline double PnOrientation(const PnDisk *a, const PnDisk *b, const PnDisk *c)
 {

@@ -622,15 +622,14 @@ static PetscErrorCode solve(PnNetwork net, double dt)
   PetscFunctionReturn(0);
 }
 
-/* Brine flow into the network through each held side, in one pass. */
-static void boundary_inflows(PnNetwork net, double q[PN_NSIDES])
+void PnNetworkBoundaryInflows(PnNetwork net, const double *pressure, double q[PN_NSIDES])
 {
   for (int s = 0; s < PN_NSIDES; s++) q[s] = 0;
   for (PetscInt h = 0; h < net->nhull; h++) {
     const PetscInt  t    = net->hull_throat[h];
     const PnThroat *th   = &net->throat[t];
     const PnSide    side = (PnSide)(-1 - th->q);
-    if (net->bc_type[side] == PN_BC_PRESSURE) q[side] += PnFlowConductance(net, t) * (net->bc_pressure[side] - net->pressure[th->p]);
+    if (net->bc_type[side] == PN_BC_PRESSURE) q[side] += PnFlowConductance(net, t) * (net->bc_pressure[side] - pressure[th->p]);
   }
 }
 
@@ -650,7 +649,7 @@ PetscErrorCode PnNetworkSolveTransient(PnNetwork net, double dt)
   PetscCall(solve(net, dt));
   {
     double q[PN_NSIDES];
-    boundary_inflows(net, q);
+    PnNetworkBoundaryInflows(net, net->pressure, q);
     for (int s = 0; s < PN_NSIDES; s++) net->brine_outflow -= q[s] * dt;
   }
   PetscCall(PnNetworkAdvanceFilling(net, dt));
@@ -663,7 +662,7 @@ PetscErrorCode PnNetworkGetBoundaryInflow(PnNetwork net, PnSide side, double *in
 
   PetscFunctionBeginUser;
   PetscCheck(side >= 0 && side < PN_NSIDES, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "no box side %d", (int)side);
-  boundary_inflows(net, q);
+  PnNetworkBoundaryInflows(net, net->pressure, q);
   *inflow = q[side];
   PetscFunctionReturn(0);
 }

@@ -168,10 +168,10 @@ PetscErrorCode PnNetworkStepUndrained(PnNetwork net, const PnDisk *disks, double
       }
       net->split_p[i] = n / d;
     }
-  for (PetscInt h = 0; h < net->nhull; h++) {
-    const PetscInt  t  = net->hull_throat[h];
-    const PnThroat *th = &net->throat[t];
-    if (net->bc_type[-1 - th->q] == PN_BC_PRESSURE) net->split_outflow += PnFlowConductance(net, t) * (net->split_p[th->p] - net->bc_pressure[-1 - th->q]) * dt;
+  {
+    double q[PN_NSIDES];
+    PnNetworkBoundaryInflows(net, net->split_p, q);
+    for (int s = 0; s < PN_NSIDES; s++) net->split_outflow -= q[s] * dt;
   }
   *p = net->split_p;
   PetscFunctionReturn(0);
