@@ -114,6 +114,7 @@ struct _p_PnNetwork {
    * from which the next solve's first guess is extrapolated */
   Vec       dp_last;
   double    dp_last_dt;
+  PetscBool extrapolate; /* whether the last solve's answer lay nearer to that extrapolation */
   double    pc_dt; /* time step of the matrix the preconditioner was built from (0: steady) */
   PetscBool true_residual_check; /* a direct solve (preonly) has none to make */
   PetscBool cholmod_simplicial;  /* ask CHOLMOD for a simplicial factor while the preconditioner is built */

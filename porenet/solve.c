@@ -435,27 +435,22 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
 }
 
 /* The first guess: the last pressures or, after a transient solve, their
- * linear extrapolation over dt, whichever leaves the smaller residual (a
- * step in a boundary pressure or a burst of invasion makes the
- * extrapolation the worse one). A better guess saves iterations only: the
+ * linear extrapolation over dt, whichever would have been the nearer to
+ * the last solve's answer (judged where that solve's change is formed, at
+ * no cost of its own: a residual of each guess here cost two matrix
+ * products a solve). A step in a boundary pressure or a burst of invasion
+ * makes extrapolation the worse guess for the step after it, when the
+ * judgement drops it again. A better guess saves iterations only: the
  * answer meets the same tolerance either way. */
 static PetscErrorCode initial_guess(PnNetwork net, double dt)
 {
   PetscScalar *g;
-  PetscReal    r_last, r_extrapolated;
 
   PetscFunctionBeginUser;
   PetscCall(VecGetArray(net->guess, &g));
   PetscCall(PetscArraycpy(g, net->pressure, net->npore));
   PetscCall(VecRestoreArray(net->guess, &g));
-  if (dt > 0 && net->dp_last_dt > 0) {
-    PetscCall(MatResidual(net->A, net->rhs, net->guess, net->r));
-    PetscCall(VecNorm(net->r, NORM_2, &r_last));
-    PetscCall(VecWAXPY(net->x, dt / net->dp_last_dt, net->dp_last, net->guess));
-    PetscCall(MatResidual(net->A, net->rhs, net->x, net->r));
-    PetscCall(VecNorm(net->r, NORM_2, &r_extrapolated));
-    if (r_extrapolated < r_last) PetscCall(VecCopy(net->x, net->guess));
-  }
+  if (dt > 0 && net->dp_last_dt > 0 && net->extrapolate) PetscCall(VecAXPY(net->guess, dt / net->dp_last_dt, net->dp_last));
   PetscFunctionReturn(0);
 }
 
@@ -603,11 +598,20 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     for (PetscInt i = 0; i < net->npore; i++)
       if (net->phase[i] == PN_FILLING) net->fill_volume[i] += net->pore_swept[i] - net->volume_prev[i];
   {
+    /* how far each guess the next solve can make would have been from this answer */
+    const double s      = dt > 0 && net->dp_last_dt > 0 ? dt / net->dp_last_dt : 0;
+    double       missed = 0, missed_extrapolated = 0;
     PetscScalar *dp;
     PetscCall(VecGetArray(net->dp_last, &dp));
-    for (PetscInt i = 0; i < net->npore; i++) dp[i] = x[i] - net->pressure[i];
+    for (PetscInt i = 0; i < net->npore; i++) {
+      const double change = x[i] - net->pressure[i], miss = change - s * dp[i];
+      missed += change * change;
+      missed_extrapolated += miss * miss;
+      dp[i] = change;
+    }
     PetscCall(VecRestoreArray(net->dp_last, &dp));
-    net->dp_last_dt = dt > 0 ? dt : 0;
+    net->extrapolate = s > 0 && missed_extrapolated < missed ? PETSC_TRUE : PETSC_FALSE;
+    net->dp_last_dt  = dt > 0 ? dt : 0;
   }
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));
   PetscCall(VecRestoreArray(net->x, &x));

@@ -184,7 +184,7 @@ static void preconditioner_reuse_within_tolerance(void **state)
  * Sixteen steps: over the first eight the saving was 2 iterations of 63,
  * which a change of the pore areas in the last bit wiped out (a trial
  * that took one angle of each triangle as pi less the other two); from the ninth step on the extrapolated
- * start needs 6 a step against 10 (109 against 143 over steps 3-16). */
+ * start needs 6 a step against 10 (110 against 149 over steps 3-16). */
 static void extrapolated_guess_saves_iterations(void **state)
 {
   const double   dt    = 1e-4;
