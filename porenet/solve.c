@@ -307,8 +307,12 @@ static PetscBool compressible_step(const PnNetwork net, double dt)
  * stays held too, as a void brine cannot reach. Returns their number. */
 PetscInt PnNetworkFindDryPockets(PnNetwork net, PetscInt *pocket)
 {
-  PetscInt count = 0;
-  for (PetscInt i = 0; i < net->npore; i++) pocket[i] = net->phase[i] == PN_BRINE && (net->pore_swept[i] <= 0 || net->volume_prev[i] <= 0);
+  PetscInt candidates = 0, count = 0;
+  for (PetscInt i = 0; i < net->npore; i++) {
+    pocket[i] = net->phase[i] == PN_BRINE && (net->pore_swept[i] <= 0 || net->volume_prev[i] <= 0);
+    candidates += pocket[i];
+  }
+  if (!candidates) return 0; /* as in most steps: no pass over the throats */
   for (PetscInt t = 0; t < net->nthroat; t++) {
     const PnThroat *th = &net->throat[t];
     if (PnFlowConductance(net, t) <= 0) continue;
