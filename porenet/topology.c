@@ -102,14 +102,14 @@ PetscErrorCode PnNetworkFreeTopology(PnNetwork net)
 static double power_excess(const PnDisk *a, const PnDisk *b, const PnDisk *c, const PnDisk *d)
 {
   /* Work relative to a: the orthocentre z solves 2 (x_i - x_a).z = w_i with
-   * w_i = |x_i - x_a|^2 - r_i^2 + r_a^2. */
-  double bx = b->x - a->x, by = b->y - a->y, cx = c->x - a->x, cy = c->y - a->y, dx = d->x - a->x, dy = d->y - a->y;
-  double wb = bx * bx + by * by - b->r * b->r + a->r * a->r, wc = cx * cx + cy * cy - c->r * c->r + a->r * a->r;
-  double det = 2 * (bx * cy - by * cx), zx, zy;
+   * w_i = |x_i - x_a|^2 - r_i^2 + r_a^2, and the power of d, |d - z|^2 -
+   * r_d^2 less the circle's |z|^2 - r_a^2, is w_d - 2 d.z: |z|^2 cancels
+   * exactly, one division instead of two. */
+  const double bx = b->x - a->x, by = b->y - a->y, cx = c->x - a->x, cy = c->y - a->y, dx = d->x - a->x, dy = d->y - a->y;
+  const double wb = bx * bx + by * by - b->r * b->r + a->r * a->r, wc = cx * cx + cy * cy - c->r * c->r + a->r * a->r;
+  const double wd = dx * dx + dy * dy - d->r * d->r + a->r * a->r, det = 2 * (bx * cy - by * cx);
   if (det == 0) return 0;
-  zx = (wb * cy - wc * by) / det;
-  zy = (bx * wc - cx * wb) / det;
-  return (PetscSqr(dx - zx) + PetscSqr(dy - zy) - d->r * d->r) - (zx * zx + zy * zy - a->r * a->r);
+  return wd - 2 * (dx * (wb * cy - wc * by) + dy * (bx * wc - cx * wb)) / det;
 }
 
 /* Largest turn against cell p's orientation (an inverted triangle, or a
@@ -121,7 +121,9 @@ static double cell_turn(const PnNetwork net, PetscInt p)
 {
   const PetscInt s = net->cell_ptr[p], m = net->cell_ptr[p + 1] - s;
   double         w = 0;
-  for (PetscInt k = 0; k < m; k++)
+  /* a triangle turns alike at its three corners, to a round-off far below
+   * TURN_ROUNDOFF: one corner tells */
+  for (PetscInt k = 0; k < (m == 3 ? 1 : m); k++)
     w = PetscMax(w, -PnOrientation(&net->grain[net->cell_grain[s + k]], &net->grain[net->cell_grain[s + PnCornerNext(k, m)]], &net->grain[net->cell_grain[s + PnCornerNext(PnCornerNext(k, m), m)]]));
   return w / (net->r_mean * net->r_mean);
 }
