@@ -246,7 +246,7 @@ PetscErrorCode PnNetworkComputeGeometry(PnNetwork net)
     double          ex = b->x - a->x, ey = b->y - a->y, d = PetscSqrtReal(ex * ex + ey * ey);
     net->throat_dir[2 * t]     = ex / d;
     net->throat_dir[2 * t + 1] = ey / d;
-    net->throat_angle[t]       = PetscAtan2Real(ey, ex);
+    net->throat_angle[t]       = PnAtan2(ey, ex);
     net->throat_gap[t]         = d - a->r - b->r;
     if (th->q < 0) net->hull_throat[net->nhull++] = t;
     if (net->throat_gap[t] < 0) {

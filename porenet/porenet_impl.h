@@ -160,6 +160,27 @@ static inline double PnOrientation(const PnDisk *a, const PnDisk *b, const PnDis
   return (b->x - a->x) * (c->y - a->y) - (b->y - a->y) * (c->x - a->x);
 }
 
+/* atan2(y, x), inlined for the throat pass, where libm's call was a
+ * twentieth of a coupling step at 2e6 pores. The first octant's ratio t
+ * is shifted to u = (t - t_k) / (1 + t t_k), t_k = tan(k pi / 8), so that
+ * |atan u| <= pi / 16 (one division, from y and x directly), where the
+ * Taylor series to u^21 leaves 2e-17 of u: the answer is libm's to a few
+ * units in the last place (test_network's atan2_matches_libm). */
+static inline double PnAtan2(double y, double x)
+{
+  const double ax = fabs(x), ay = fabs(y), num = ay > ax ? ax : ay, den = ay > ax ? ay : ax;
+  double       tk, u, z, p, a;
+  if (!(den > 0 && isfinite(den))) return atan2(y, x);
+  tk = num <= 0.198912367379658 * den ? 0 : num <= 0.6681786379192989 * den ? 0.41421356237309503 : 1;
+  u  = (num - tk * den) / (den + tk * num);
+  z  = u * u;
+  p  = 1.0 / 3 - z * (1.0 / 5 - z * (1.0 / 7 - z * (1.0 / 9 - z * (1.0 / 11 - z * (1.0 / 13 - z * (1.0 / 15 - z * (1.0 / 17 - z * (1.0 / 19 - z * (1.0 / 21)))))))));
+  a  = (tk == 0 ? 0 : tk == 1 ? PETSC_PI / 4 : PETSC_PI / 8) + (u - u * z * p);
+  if (ay > ax) a = PETSC_PI / 2 - a;
+  if (x < 0) a = PETSC_PI - a;
+  return copysign(a, y);
+}
+
 /* Union-find: the root of i's set, halving the path on the way. */
 static inline PetscInt PnFindRoot(PetscInt *parent, PetscInt i)
 {

@@ -439,11 +439,44 @@ static void degenerate_input(void **state)
   OK(setup_disks(4, cocircular));
 }
 
+/* The inlined arctangent against libm's over every octant, across 40
+ * decades of |y / x| (throat directions range from grains nearly in line
+ * to nearly across), and at the axes and the octant boundaries: within 4
+ * units in the last place of the answer, libm's being within 1. */
+static void atan2_matches_libm(void **state)
+{
+  const double edge[][2] = {{0, 1}, {0, -1}, {1, 0}, {-1, 0}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}, {0.198912367379658, 1}, {0.6681786379192989, 1}, {-0.6681786379192989, -1}, {1, 0.198912367379658}, {1e-300, 1}, {1, 1e-300}};
+  double       worst = 0;
+  unsigned     seed  = 12345;
+  (void)state;
+  for (int i = 0; i < 2000000 + (int)(sizeof(edge) / sizeof(edge[0])); i++) {
+    double y, x, want, got, ulp;
+    if (i < (int)(sizeof(edge) / sizeof(edge[0]))) y = edge[i][0], x = edge[i][1];
+    else {
+      double v[3];
+      for (int k = 0; k < 3; k++) {
+        seed = seed * 1103515245u + 12345u;
+        v[k] = (seed >> 8) / 16777216.0;
+      }
+      x = 2 * v[0] - 1;
+      y = (2 * v[1] - 1) * pow(10, 40 * v[2] - 20);
+      if (i % 2) x = y, y = 2 * v[0] - 1; /* both sides of the diagonal */
+    }
+    want = atan2(y, x);
+    got  = PnAtan2(y, x);
+    ulp  = nextafter(fabs(want), INFINITY) - fabs(want);
+    worst = fmax(worst, fabs(got - want) / ulp);
+    if (fabs(got - want) > 4 * ulp) fail_msg("atan2(%.17g, %.17g) = %.17g, libm %.17g", y, x, got, want);
+  }
+  print_message("inlined atan2: worst %.2f units in the last place of libm's\n", worst);
+}
+
 int main(int argc, char **argv)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(square_lattice_cells), cmocka_unit_test(triangular_lattice_cells), cmocka_unit_test(overlap_correction),
     cmocka_unit_test(uniform_pressure_zero_force), cmocka_unit_test(single_pore_force), cmocka_unit_test(sliver_cell), cmocka_unit_test(swept_volume_follows_bulk), cmocka_unit_test(degenerate_input),
+    cmocka_unit_test(atan2_matches_libm),
   };
   return RUN(tests);
 }
