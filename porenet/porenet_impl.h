@@ -162,22 +162,30 @@ static inline double PnOrientation(const PnDisk *a, const PnDisk *b, const PnDis
 
 /* atan2(y, x), inlined for the throat pass, where libm's call was a
  * twentieth of a coupling step at 2e6 pores. The first octant's ratio t
- * is shifted to u = (t - t_k) / (1 + t t_k), t_k = tan(k pi / 8), so that
- * |atan u| <= pi / 16 (one division, from y and x directly), where the
- * Taylor series to u^21 leaves 2e-17 of u: the answer is libm's to a few
- * units in the last place (test_network's atan2_matches_libm). */
+ * is shifted to u = (t - t_k) / (1 + t t_k), t_k = tan(k pi / 16) the
+ * nearest of five, so that |atan u| <= pi / 32 (one division, from y and x
+ * directly), where the Taylor series to u^15 leaves 5e-18 of u. No
+ * branch on the octant: throat directions fall in any, and mispredicted
+ * branches made a first version as slow as libm. The answer is libm's to a
+ * few units in the last place (test_network's atan2_matches_libm). */
 static inline double PnAtan2(double y, double x)
 {
-  const double ax = fabs(x), ay = fabs(y), num = ay > ax ? ax : ay, den = ay > ax ? ay : ax;
-  double       tk, u, z, p, a;
+  static const double tan_k[5] = {0, 0.19891236737965800691, 0.41421356237309504880, 0.66817863791929891999, 1};
+  const double        ax = fabs(x), ay = fabs(y), num = fmin(ax, ay), den = fmax(ax, ay), swap = ay > ax, left = x < 0;
+  double              tk, u, z, z2, p, a;
+  int                 k;
   if (!(den > 0 && isfinite(den))) return atan2(y, x);
-  tk = num <= 0.198912367379658 * den ? 0 : num <= 0.6681786379192989 * den ? 0.41421356237309503 : 1;
+  /* the interval's ends are tan((2k - 1) pi / 32) */
+  k  = (num > 0.098491403357164253 * den) + (num > 0.30334668360734239 * den) + (num > 0.53451113595079159 * den) + (num > 0.82067879082866024 * den);
+  tk = tan_k[k];
   u  = (num - tk * den) / (den + tk * num);
   z  = u * u;
-  p  = 1.0 / 3 - z * (1.0 / 5 - z * (1.0 / 7 - z * (1.0 / 9 - z * (1.0 / 11 - z * (1.0 / 13 - z * (1.0 / 15 - z * (1.0 / 17 - z * (1.0 / 19 - z * (1.0 / 21)))))))));
-  a  = (tk == 0 ? 0 : tk == 1 ? PETSC_PI / 4 : PETSC_PI / 8) + (u - u * z * p);
-  if (ay > ax) a = PETSC_PI / 2 - a;
-  if (x < 0) a = PETSC_PI - a;
+  z2 = z * z;
+  /* atan u = u - u z p, p = 1/3 - z/5 + z^2/7 - ... + z^6/15, by Estrin's scheme */
+  p = ((1.0 / 3 - z * (1.0 / 5)) + z2 * (1.0 / 7 - z * (1.0 / 9))) + z2 * z2 * ((1.0 / 11 - z * (1.0 / 13)) + z2 * (1.0 / 15));
+  a = k * (PETSC_PI / 16) + (u - u * z * p);
+  a = swap * (PETSC_PI / 2) + (1 - 2 * swap) * a;
+  a = left * PETSC_PI + (1 - 2 * left) * a;
   return copysign(a, y);
 }
 

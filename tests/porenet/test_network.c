@@ -441,11 +441,12 @@ static void degenerate_input(void **state)
 
 /* The inlined arctangent against libm's over every octant, across 40
  * decades of |y / x| (throat directions range from grains nearly in line
- * to nearly across), and at the axes and the octant boundaries: within 4
+ * to nearly across), and at the axes, the diagonals and the ends of its
+ * intervals: within 4
  * units in the last place of the answer, libm's being within 1. */
 static void atan2_matches_libm(void **state)
 {
-  const double edge[][2] = {{0, 1}, {0, -1}, {1, 0}, {-1, 0}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}, {0.198912367379658, 1}, {0.6681786379192989, 1}, {-0.6681786379192989, -1}, {1, 0.198912367379658}, {1e-300, 1}, {1, 1e-300}};
+  const double edge[][2] = {{0, 1}, {0, -1}, {1, 0}, {-1, 0}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}, {0.098491403357164253, 1}, {0.30334668360734239, 1}, {-0.53451113595079159, -1}, {1, 0.82067879082866024}, {0.82067879082866024, -1}, {1e-300, 1}, {1, 1e-300}};
   double       worst = 0;
   unsigned     seed  = 12345;
   (void)state;
