@@ -172,6 +172,17 @@ PetscErrorCode PnNetworkPowerTestThroat(PnNetwork net, PetscInt t, double *viola
   if (th->q < 0) PetscFunctionReturn(0);
   s = net->cell_ptr[th->p];
   m = net->cell_ptr[th->p + 1] - s;
+  if (m == 3 && net->cell_ptr[th->q + 1] - net->cell_ptr[th->q] == 3) {
+    /* Two triangles: the third grain of each is what is left of its three
+     * once a and b are taken out (by exclusive or, no search: the
+     * searches below branch where nothing predicts them). */
+    const PetscInt *gp = &net->cell_grain[s], *gq = &net->cell_grain[net->cell_ptr[th->q]];
+    const PetscInt  ab = th->a ^ th->b;
+    c                  = gp[0] ^ gp[1] ^ gp[2] ^ ab;
+    w                  = -power_excess(&net->grain[th->a], &net->grain[th->b], &net->grain[c], &net->grain[gq[0] ^ gq[1] ^ gq[2] ^ ab]);
+    *violation         = PetscMax(w, 0) / (net->r_mean * net->r_mean);
+    PetscFunctionReturn(0);
+  }
   for (k = 0; k < m && net->cell_grain[s + k] != th->b; k++) {}
   c = net->cell_grain[s + PnCornerNext(k, m)];
   s = net->cell_ptr[th->q];
