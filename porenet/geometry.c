@@ -15,13 +15,14 @@ static double lens_area(double d, double ra, double rb)
 
 /* Unit vector from grain g along throat t; returns its polar angle, in
  * (-pi, 2 pi]. */
-static double direction_from(const PnNetwork net, PetscInt t, PetscInt g, double *ux, double *uy)
+static inline double direction_from(const PnNetwork net, PetscInt t, PetscInt g, double *ux, double *uy)
 {
-  const PetscBool from_a = net->throat[t].a == g ? PETSC_TRUE : PETSC_FALSE;
-  const double    s      = from_a ? 1.0 : -1.0;
-  *ux                    = s * net->throat_dir[2 * t];
-  *uy                    = s * net->throat_dir[2 * t + 1];
-  return from_a ? net->throat_angle[t] : net->throat_angle[t] + PETSC_PI;
+  /* by arithmetic: which end of its throats a corner's grain is follows
+   * the cells' order, which a branch predictor cannot */
+  const double from_a = net->throat[t].a == g, s = 2 * from_a - 1;
+  *ux                 = s * net->throat_dir[2 * t];
+  *uy                 = s * net->throat_dir[2 * t + 1];
+  return net->throat_angle[t] + (1 - from_a) * PETSC_PI;
 }
 
 void PnNetworkThroatGeometry(PnNetwork net, PetscInt t, PnThroatGeometry *g)
