@@ -114,7 +114,7 @@ struct _p_PnNetwork {
    * from which the next solve's first guess is extrapolated */
   Vec       dp_last;
   double    dp_last_dt;
-  PetscBool extrapolate; /* whether the last solve's answer lay nearer to that extrapolation */
+  PetscBool extrapolate; /* whether the next solve starts from an extrapolation of dp_last (solve.c, initial_guess) */
   double    pc_dt; /* time step of the matrix the preconditioner was built from (0: steady) */
   PetscBool true_residual_check; /* a direct solve (preonly) has none to make */
   PetscBool cholmod_simplicial;  /* ask CHOLMOD for a simplicial factor while the preconditioner is built */
@@ -167,14 +167,15 @@ static inline double PnOrientation(const PnDisk *a, const PnDisk *b, const PnDis
  * directly), where the Taylor series to u^15 leaves 5e-18 of u. No
  * branch on the octant: throat directions fall in any, and mispredicted
  * branches made a first version as slow as libm. The answer is libm's to a
- * few units in the last place (test_network's atan2_matches_libm). */
+ * few units in the last place (test_network's atan2_matches_libm); what no
+ * throat gives (both zero, subnormal or huge sizes, inf, NaN) goes to libm. */
 static inline double PnAtan2(double y, double x)
 {
   static const double tan_k[5] = {0, 0.19891236737965800691, 0.41421356237309504880, 0.66817863791929891999, 1};
   const double        ax = fabs(x), ay = fabs(y), num = fmin(ax, ay), den = fmax(ax, ay), swap = ay > ax, left = x < 0;
   double              tk, u, z, z2, p, a;
   int                 k;
-  if (!(den > 0 && isfinite(den))) return atan2(y, x);
+  if (!(den > 1e-300 && ax + ay < 1e300)) return atan2(y, x); /* zero, subnormal, huge, inf or NaN: no throat's */
   /* the interval's ends are tan((2k - 1) pi / 32) */
   k  = (num > 0.098491403357164253 * den) + (num > 0.30334668360734239 * den) + (num > 0.53451113595079159 * den) + (num > 0.82067879082866024 * den);
   tk = tan_k[k];

@@ -439,13 +439,15 @@ static PetscErrorCode assemble(PnNetwork net, double dt, PetscInt *nsealed)
 }
 
 /* The first guess: the last pressures or, after a transient solve, their
- * linear extrapolation over dt, whichever would have been the nearer to
- * the last solve's answer (judged where that solve's change is formed, at
- * no cost of its own: a residual of each guess here cost two matrix
- * products a solve). A step in a boundary pressure or a burst of invasion
- * makes extrapolation the worse guess for the step after it, when the
- * judgement drops it again. A better guess saves iterations only: the
- * answer meets the same tolerance either way. */
+ * linear extrapolation over dt, when at the last solve the extrapolation
+ * of the change before it had come within half of that solve's change
+ * (judged where the change is formed, at no cost of its own: a residual
+ * of each guess here cost two matrix products a solve). The margin keeps
+ * a step in a boundary pressure or a burst of invasion, which the
+ * extrapolation misses by about all of it, from being extrapolated into
+ * the solve after it. After a reset of the history (dp_last_dt = 0) the
+ * first two solves start from the last pressures. A better guess saves
+ * iterations only: the answer meets the same tolerance either way. */
 static PetscErrorCode initial_guess(PnNetwork net, double dt)
 {
   PetscScalar *g;
@@ -602,7 +604,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
     for (PetscInt i = 0; i < net->npore; i++)
       if (net->phase[i] == PN_FILLING) net->fill_volume[i] += net->pore_swept[i] - net->volume_prev[i];
   {
-    /* how far each guess the next solve can make would have been from this answer */
+    /* how far this solve's two possible guesses were from its answer */
     const double s      = dt > 0 && net->dp_last_dt > 0 ? dt / net->dp_last_dt : 0;
     double       missed = 0, missed_extrapolated = 0;
     PetscScalar *dp;
@@ -614,7 +616,7 @@ static PetscErrorCode solve(PnNetwork net, double dt)
       dp[i] = change;
     }
     PetscCall(VecRestoreArray(net->dp_last, &dp));
-    net->extrapolate = s > 0 && missed_extrapolated < missed ? PETSC_TRUE : PETSC_FALSE;
+    net->extrapolate = s > 0 && missed_extrapolated < 0.25 * missed ? PETSC_TRUE : PETSC_FALSE;
     net->dp_last_dt  = dt > 0 ? dt : 0;
   }
   PetscCall(PetscArraycpy(net->pressure, x, net->npore));

@@ -180,7 +180,7 @@ PetscErrorCode PnNetworkPowerTestThroat(PnNetwork net, PetscInt t, double *viola
     const PetscInt  ab = th->a ^ th->b;
     c                  = gp[0] ^ gp[1] ^ gp[2] ^ ab;
     w                  = -power_excess(&net->grain[th->a], &net->grain[th->b], &net->grain[c], &net->grain[gq[0] ^ gq[1] ^ gq[2] ^ ab]);
-    *violation         = PetscMax(w, 0) / (net->r_mean * net->r_mean);
+    *violation         = PetscMax(0, w) / (net->r_mean * net->r_mean);
     PetscFunctionReturn(0);
   }
   for (k = 0; k < m && net->cell_grain[s + k] != th->b; k++) {}

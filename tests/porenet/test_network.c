@@ -441,18 +441,22 @@ static void degenerate_input(void **state)
 
 /* The inlined arctangent against libm's over every octant, across 40
  * decades of |y / x| (throat directions range from grains nearly in line
- * to nearly across), and at the axes, the diagonals and the ends of its
- * intervals: within 4
- * units in the last place of the answer, libm's being within 1. */
+ * to nearly across), at the axes with either zero's sign, the diagonals
+ * and the ends of its intervals, and on what it hands to libm: within 4
+ * units in the last place of the answer (the unit below it), libm's being
+ * within 1, with the same sign and NaN where libm's is. */
 static void atan2_matches_libm(void **state)
 {
-  const double edge[][2] = {{0, 1}, {0, -1}, {1, 0}, {-1, 0}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}, {0.098491403357164253, 1}, {0.30334668360734239, 1}, {-0.53451113595079159, -1}, {1, 0.82067879082866024}, {0.82067879082866024, -1}, {1e-300, 1}, {1, 1e-300}};
-  double       worst = 0;
-  unsigned     seed  = 12345;
+  const double edge[][2] = {{0, 1}, {-0.0, 1}, {0, -1}, {-0.0, -1}, {1, 0}, {1, -0.0}, {-1, 0}, {-1, -0.0}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1},
+                            {0.098491403357164253, 1}, {0.30334668360734239, 1}, {-0.53451113595079159, -1}, {1, 0.82067879082866024}, {0.82067879082866024, -1}, {1e-300, 1}, {1, 1e-300},
+                            {0, 0}, {-0.0, -0.0}, {1e-310, 1e-310}, {0.9e308, 1e308}, {1, INFINITY}, {-INFINITY, 1}, {NAN, 1}, {1, NAN}};
+  const int    nedge   = (int)(sizeof(edge) / sizeof(edge[0]));
+  double       worst   = 0;
+  unsigned     seed    = 12345;
   (void)state;
-  for (int i = 0; i < 2000000 + (int)(sizeof(edge) / sizeof(edge[0])); i++) {
+  for (int i = 0; i < 2000000 + nedge; i++) {
     double y, x, want, got, ulp;
-    if (i < (int)(sizeof(edge) / sizeof(edge[0]))) y = edge[i][0], x = edge[i][1];
+    if (i < nedge) y = edge[i][0], x = edge[i][1];
     else {
       double v[3];
       for (int k = 0; k < 3; k++) {
@@ -465,9 +469,13 @@ static void atan2_matches_libm(void **state)
     }
     want = atan2(y, x);
     got  = PnAtan2(y, x);
-    ulp  = nextafter(fabs(want), INFINITY) - fabs(want);
+    if (isnan(want) || want == 0) {
+      if (isnan(want) != isnan(got) || (!isnan(want) && (got != 0 || signbit(got) != signbit(want)))) fail_msg("atan2(%g, %g) = %g, libm %g", y, x, got, want);
+      continue;
+    }
+    ulp   = ldexp(1.0, ilogb(want) - 52);
     worst = fmax(worst, fabs(got - want) / ulp);
-    if (fabs(got - want) > 4 * ulp) fail_msg("atan2(%.17g, %.17g) = %.17g, libm %.17g", y, x, got, want);
+    if (fabs(got - want) > 4 * ulp || signbit(got) != signbit(want)) fail_msg("atan2(%.17g, %.17g) = %.17g, libm %.17g", y, x, got, want);
   }
   print_message("inlined atan2: worst %.2f units in the last place of libm's\n", worst);
 }

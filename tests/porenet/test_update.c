@@ -180,11 +180,13 @@ static void preconditioner_reuse_within_tolerance(void **state)
  * extrapolated from the last step must save iterations against starting
  * from the last pressures (reset by setting them), and its answer meet the
  * same tolerance. Then a step in the drained side's pressure, which the
- * extrapolation knows nothing of, must still be solved to tolerance.
- * Sixteen steps: over the first eight the saving was 2 iterations of 63,
- * which a change of the pore areas in the last bit wiped out (a trial
- * that took one angle of each triangle as pi less the other two); from the ninth step on the extrapolated
- * start needs 6 a step against 10 (110 against 149 over steps 3-16). */
+ * extrapolation knows nothing of, must still be solved to tolerance, and
+ * so must the solve after it, in no more iterations than from the last
+ * pressures (7 and 7).
+ * Sixteen steps: over the first eight the saving was once 2 iterations of
+ * 63, which a change of the pore areas in the last bit wiped out (a trial
+ * that took one angle of each triangle as pi less the other two); over
+ * steps 3-16 it is 108 against 143. */
 static void extrapolated_guess_saves_iterations(void **state)
 {
   const double   dt    = 1e-4;
@@ -211,9 +213,21 @@ static void extrapolated_guess_saves_iterations(void **state)
   print_message("iterations over steps 3-%d: %d extrapolated, %d from the last pressures\n", (int)steps, (int)its[0], (int)its[1]);
   assert_true(its[0] < its[1]);
   assert_meets_solver_tolerance(net[0], "extrapolated guess");
-  OK(PnNetworkSetBoundary(net[0], PN_SIDE_YMAX, PN_BC_PRESSURE, 1e3));
-  OK(PnNetworkSolveTransient(net[0], dt));
+  for (int k = 0; k < 2; k++) {
+    OK(PnNetworkSetBoundary(net[k], PN_SIDE_YMAX, PN_BC_PRESSURE, 1e3));
+    OK(PnNetworkSolveTransient(net[k], dt));
+  }
   assert_meets_solver_tolerance(net[0], "extrapolated guess, after a step in the side's pressure");
+  /* the solve after the step costs no more than one from the last pressures */
+  for (int k = 0; k < 2; k++) {
+    OK(PnNetworkUpdate(net[k], moved, NULL));
+    if (k) OK(PnNetworkSetPressures(net[k], net[k]->pressure));
+    OK(PnNetworkSolveTransient(net[k], dt));
+    OK(PnNetworkGetSolveInfo(net[k], &its[k], NULL));
+  }
+  print_message("iterations of the solve after the step: %d, %d from the last pressures\n", (int)its[0], (int)its[1]);
+  assert_true(its[0] <= its[1]);
+  assert_meets_solver_tolerance(net[0], "the solve after the step in the side's pressure");
   for (int k = 0; k < 2; k++) OK(PnNetworkDestroy(&net[k]));
   OK(PetscFree(moved));
   OK(PnPackFree(&pack));
