@@ -17,8 +17,9 @@ static double lens_area(double d, double ra, double rb)
  * (-pi, 2 pi]. */
 static inline double direction_from(const PnNetwork net, PetscInt t, PetscInt g, double *ux, double *uy)
 {
-  /* by arithmetic: which end of its throats a corner's grain is follows
-   * the cells' order, which a branch predictor cannot */
+  /* Arithmetic, not a branch: whether g is the throat's first end depends
+   * on which of its two cells was numbered first, which no branch
+   * predictor can learn. */
   const double from_a = net->throat[t].a == g, s = 2 * from_a - 1;
   *ux                 = s * net->throat_dir[2 * t];
   *uy                 = s * net->throat_dir[2 * t + 1];
