@@ -443,8 +443,9 @@ static void degenerate_input(void **state)
  * decades of |y / x| (throat directions range from grains nearly in line
  * to nearly across), at the axes with either zero's sign, the diagonals
  * and the ends of its intervals, and on what it hands to libm: within 4
- * units in the last place of the answer (the unit below it), libm's being
- * within 1, with the same sign and NaN where libm's is. */
+ * units in the last place of the answer (the spacing of doubles in its
+ * binade), libm's being within 1, with the same sign and NaN where libm's
+ * is. */
 static void atan2_matches_libm(void **state)
 {
   const double edge[][2] = {{0, 1}, {-0.0, 1}, {0, -1}, {-0.0, -1}, {1, 0}, {1, -0.0}, {-1, 0}, {-1, -0.0}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1},
