@@ -1,5 +1,6 @@
 /* Triangulation, geometry and forces; degenerate and invalid input. */
 #include <math.h>
+#include <gsl/gsl_rng.h>
 
 #include "testutil.h"
 #include "../../porenet/porenet_impl.h"
@@ -453,17 +454,15 @@ static void atan2_matches_libm(void **state)
                             {0, 0}, {-0.0, -0.0}, {1e-310, 1e-310}, {0.9e308, 1e308}, {1, INFINITY}, {-INFINITY, 1}, {NAN, 1}, {1, NAN}};
   const int    nedge   = (int)(sizeof(edge) / sizeof(edge[0]));
   double       worst   = 0;
-  unsigned     seed    = 12345;
+  gsl_rng     *rng     = gsl_rng_alloc(gsl_rng_mt19937);
   (void)state;
+  gsl_rng_set(rng, 12345);
   for (int i = 0; i < 2000000 + nedge; i++) {
     double y, x, want, got, ulp;
     if (i < nedge) y = edge[i][0], x = edge[i][1];
     else {
       double v[3];
-      for (int k = 0; k < 3; k++) {
-        seed = seed * 1103515245u + 12345u;
-        v[k] = (seed >> 8) / 16777216.0;
-      }
+      for (int k = 0; k < 3; k++) v[k] = gsl_rng_uniform(rng);
       x = 2 * v[0] - 1;
       y = (2 * v[1] - 1) * pow(10, 40 * v[2] - 20);
       if (i % 2) x = y, y = 2 * v[0] - 1; /* both sides of the diagonal */
@@ -478,6 +477,7 @@ static void atan2_matches_libm(void **state)
     worst = fmax(worst, fabs(got - want) / ulp);
     if (fabs(got - want) > 4 * ulp || signbit(got) != signbit(want)) fail_msg("atan2(%.17g, %.17g) = %.17g, libm %.17g", y, x, got, want);
   }
+  gsl_rng_free(rng);
   print_message("inlined atan2: worst %.2f units in the last place of libm's\n", worst);
 }
 
